@@ -1,0 +1,1 @@
+"""Readers and writers: .3dm (rhino3dm), FOLD, report.json and fabrication files."""
