@@ -1,0 +1,203 @@
+"""The ``curvefold`` command (DESIGN.md §4 "CLI").
+
+Exit codes: 0 success, 1 validation failed, 2 bad input (one line
+``error: ...`` on stderr, no traceback, nothing written).
+"""
+
+import argparse
+import os
+import sys
+import time
+
+from compas_curvefold import __version__
+from compas_curvefold.errors import InputError
+
+TABLE_KEYS = (
+    ("planarity_max", "max face planarity (/ mean diagonal)"),
+    ("baseline_planarity_max", "  untouched strip mesh"),
+    ("planarity_gain", "  gain (untouched / result)"),
+    ("angle_defect_max", "max angle defect (rad)"),
+    ("angle_defect_total", "total |angle defect| (rad)"),
+    ("baseline_angle_defect_total", "  untouched strip mesh"),
+    ("edge_length_drift_max", "max edge-length drift folded->flat"),
+    ("flatness_max", "flatness of the flat pattern (/ diagonal)"),
+    ("flat_overlaps", "overlapping flat faces"),
+    ("crease_deviation_max", "max crease deviation (/ diagonal)"),
+    ("crease_deviation_rms", "rms crease deviation (/ diagonal)"),
+    ("design_coverage_max", "design curves uncovered (/ diagonal)"),
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one ``error:`` line with exit code 2."""
+
+    def error(self, message):
+        raise InputError(f"{message}; see 'curvefold {self.prog.split()[-1]} --help'")
+
+
+def _positive_divisions(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise InputError(f"--divisions {text!r} is not a whole number; give e.g. --divisions 32") from None
+    if value < 2:
+        raise InputError(f"--divisions is {value}; give at least 2 segments per crease")
+    return value
+
+
+def _iterations(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise InputError(f"--iterations {text!r} is not a whole number; give e.g. --iterations 2000") from None
+    if value < 1:
+        raise InputError(f"--iterations is {value}; give at least 1")
+    return value
+
+
+def _build_parser():
+    parser = _Parser(prog="curvefold", description="Curved-crease folding on freeform surfaces.")
+    parser.add_argument("--version", action="version", version=f"compas_curvefold {__version__}")
+    commands = parser.add_subparsers(dest="command", parser_class=_Parser)
+
+    def solve_options(p):
+        p.add_argument("--out", default=None, help="output folder (default: ./curvefold-<name>)")
+        p.add_argument("--mode", default="kangaroo", help="kangaroo (the paper's goals)")
+        p.add_argument("--divisions", type=_positive_divisions, default=32, help="segments along every crease")
+        p.add_argument("--iterations", type=_iterations, default=None, help="generation iterations")
+        p.add_argument("--quiet", action="store_true", help="print only the final table")
+
+    demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
+    demo.add_argument("--case", default="hypar-waves", help="built-in case (see 'curvefold cases')")
+    solve_options(demo)
+    run = commands.add_parser("run", help="a target surface and crease curves from a .3dm file")
+    run.add_argument("input", help="the .3dm file")
+    run.add_argument("--surface-layer", default="surface")
+    run.add_argument("--crease-layer", default="creases")
+    solve_options(run)
+    validate = commands.add_parser("validate", help="re-measure a result from its pattern.fold")
+    validate.add_argument("fold", help="path to pattern.fold")
+    serve = commands.add_parser("serve", help="Hops server for Grasshopper / Rhino.Compute")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=5000)
+    commands.add_parser("cases", help="list the built-in cases")
+    return parser
+
+
+def _printer(quiet):
+    def say(text):
+        if not quiet:
+            print(text, flush=True)
+
+    return say
+
+
+def _progress(say):
+    def progress(stage, i, total):
+        say(f"  {stage:8s} {i:6d} / {total} iterations")
+
+    return progress
+
+
+def print_table(report, out=sys.stdout):
+    """The harness figures as a short aligned table."""
+    width = max(len(label) for _, label in TABLE_KEYS)
+    for key, label in TABLE_KEYS:
+        value = report.get(key)
+        if value is None:
+            continue
+        text = f"{value:.3e}" if isinstance(value, float) else str(value)
+        print(f"  {label:<{width}}  {text}", file=out)
+
+
+def _solve_and_write(model, args, say):
+    from compas_curvefold.develop import DevelopSettings
+    from compas_curvefold.metrics import check_limits
+    from compas_curvefold.pipeline import check_output_dir
+    from compas_curvefold.pipeline import fold
+    from compas_curvefold.pipeline import write_outputs
+
+    out = args.out or os.path.join(os.getcwd(), f"curvefold-{model.name}")
+    check_output_dir(out)
+    settings = DevelopSettings() if args.iterations is None else DevelopSettings(iterations=args.iterations)
+    say(f"{len(model.curves)} creases, {args.divisions} divisions, mode {args.mode}")
+    clock = time.perf_counter()
+    result = fold(model, divisions=args.divisions, mode=args.mode, develop_settings=settings, progress=_progress(say))
+    written = write_outputs(result, out)
+    say(f"done in {time.perf_counter() - clock:.1f} s; wrote {len(written)} files to {out}")
+    print_table(result.report)
+    failures = check_limits(result.report, result.report["mode"])
+    for line in failures:
+        print(f"  limit not met: {line}")
+    return 0
+
+
+def _demo(args, say):
+    from compas_curvefold.cases import built_in_case
+
+    model = built_in_case(args.case)
+    say(f"built-in case {args.case}: {model.name}")
+    return _solve_and_write(model, args, say)
+
+
+def _run(args, say):
+    from compas_curvefold.pipeline import model_from_3dm
+
+    model = model_from_3dm(args.input, surface_layer=args.surface_layer, crease_layer=args.crease_layer)
+    say(f"read {args.input}:")
+    for line in model.found:
+        say(f"  {line}")
+    return _solve_and_write(model, args, say)
+
+
+def _validate(args):
+    from compas_curvefold.io.fold import validate_fold
+
+    report, failures = validate_fold(args.fold)
+    print(f"{args.fold}: mode {report.get('mode', 'kangaroo')}")
+    print_table(report)
+    if failures:
+        for line in failures:
+            print(f"  FAIL {line}")
+        return 1
+    print("  all limits met")
+    return 0
+
+
+def _cases():
+    from compas_curvefold.cases import CASES
+
+    for name, case in CASES.items():
+        print(f"{name:18s} {case.description}")
+    return 0
+
+
+def main(argv=None):
+    """Entry point of the ``curvefold`` command; returns the exit code."""
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        if args.command == "validate":
+            return _validate(args)
+        if args.command == "cases":
+            return _cases()
+        if args.command == "serve":
+            from compas_curvefold.hops import serve
+
+            serve(args.host, args.port)
+            return 0
+        say = _printer(args.quiet)
+        return _demo(args, say) if args.command == "demo" else _run(args, say)
+    except InputError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("error: interrupted; nothing more was written", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,256 @@
+"""Crease curves as dense polylines: ordering, orientation, division, projection.
+
+Every crease, whatever its source (a NURBS curve from a .3dm file, a 2D
+pattern flowed onto a surface), becomes a :class:`CreaseCurve`: a dense
+polyline that follows the curve to well below any tolerance used downstream.
+A closed curve repeats its first point at the end.  Lengths are model units.
+"""
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from compas_curvefold.errors import InputError
+
+
+class CreaseCurve:
+    """A design crease curve, sampled densely.
+
+    Parameters
+    ----------
+    points : (k, 3) float
+        Dense polyline along the curve, model units.  For a closed curve the
+        last point equals the first (it is appended when missing).
+    closed : bool, optional
+        Whether the curve is a closed ring; inferred from the end points when
+        omitted.
+    name : str, optional
+        A label used in messages and outputs.
+    """
+
+    def __init__(self, points, closed=None, name=""):
+        points = np.asarray(points, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
+            raise InputError(f"crease {name or '?'} has no usable points; give each crease as a curve with length")
+        scale = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+        ends_meet = bool(np.linalg.norm(points[0] - points[-1]) <= 1e-9 * max(scale, 1e-300))
+        if closed is None:
+            closed = ends_meet
+        if closed and not ends_meet:
+            points = np.vstack([points, points[:1]])
+        self.points = points
+        self.closed = bool(closed)
+        self.name = name
+        seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        self.arclength = np.concatenate([[0.0], np.cumsum(seg)])
+        self._set = None
+
+    @property
+    def length(self):
+        """Total length, model units."""
+        return float(self.arclength[-1])
+
+    def at_lengths(self, s):
+        """Points at arc lengths ``s`` (m,) from the start, (m, 3)."""
+        s = np.asarray(s, dtype=float)
+        if self.closed:
+            s = np.mod(s, self.length)
+        return np.stack([np.interp(s, self.arclength, self.points[:, j]) for j in range(3)], axis=1)
+
+    def divide(self, segments):
+        """Points dividing the curve into ``segments`` pieces of equal arc length.
+
+        Returns (segments + 1, 3) for an open curve (start and end included)
+        and (segments, 3) for a closed one (no repeated point).
+        """
+        count = segments if self.closed else segments + 1
+        s = np.linspace(0.0, self.length, segments + 1)[:count]
+        return self.at_lengths(s)
+
+    def reversed(self):
+        """The same curve traversed the other way."""
+        return CreaseCurve(self.points[::-1].copy(), closed=self.closed, name=self.name)
+
+    def closest(self, points):
+        """Closest points on the curve to ``points`` (m, 3).
+
+        Returns
+        -------
+        foot : (m, 3) float
+            The closest points on the polyline.
+        s : (m,) float
+            Their arc-length parameters.
+        """
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        if self._set is None:
+            self._set = CurveSet([self])
+        return self._set.closest(points, np.zeros(len(points), dtype=int))
+
+    def vector_area(self):
+        """Half the Newell vector of the polyline, (3,) (its enclosed area vector when closed)."""
+        p, q = self.points[:-1], self.points[1:]
+        return 0.5 * np.cross(p, q).sum(axis=0)
+
+
+class CurveSet:
+    """Closest points on several curves at once, each query restricted to its own curve.
+
+    One k-d tree holds every curve's polyline points lifted into a fourth
+    coordinate, ``curve index x separation`` (far larger than the model), so
+    a nearest-neighbour query from a point lifted the same way always lands
+    on the query's own curve.
+
+    Parameters
+    ----------
+    curves : list of CreaseCurve
+    """
+
+    def __init__(self, curves):
+        self.curves = list(curves)
+        points = np.concatenate([c.points for c in self.curves])
+        self.separation = 1e3 * float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)) + 1.0)
+        sizes = np.array([len(c.points) for c in self.curves])
+        self.offset = np.concatenate([[0], np.cumsum(sizes)])
+        self.points = points
+        self.arclength = np.concatenate([c.arclength for c in self.curves])
+        owner = np.repeat(np.arange(len(self.curves)), sizes)
+        self._tree = cKDTree(np.column_stack([points, owner * self.separation]))
+
+    def closest(self, points, curve_of):
+        """Closest points (m, 3) of ``points`` (m, 3) on curves ``curve_of`` (m,), and their arc lengths (m,)."""
+        points = np.asarray(points, dtype=float)
+        curve_of = np.asarray(curve_of, dtype=int)
+        _, nearest = self._tree.query(np.column_stack([points, curve_of * self.separation]))
+        first, last = self.offset[curve_of], self.offset[curve_of + 1] - 2
+        best = np.full(len(points), np.inf)
+        foot = np.empty_like(points)
+        s = np.empty(len(points))
+        for start in (nearest - 1, nearest):
+            a = np.minimum(np.maximum(start, first), last)
+            pa, ab = self.points[a], self.points[a + 1] - self.points[a]
+            t = np.einsum("ij,ij->i", points - pa, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+            t = np.minimum(np.maximum(t, 0.0), 1.0)
+            q = pa + t[:, None] * ab
+            d = np.einsum("ij,ij->i", points - q, points - q)
+            better = d < best
+            best[better] = d[better]
+            foot[better] = q[better]
+            s[better] = (self.arclength[a] + t * (self.arclength[a + 1] - self.arclength[a]))[better]
+        return foot, s
+
+
+def _distance_matrix(curves, samples=64):
+    """Symmetric mean distance between curves, sampled at ``samples`` points each."""
+    pts = [c.at_lengths(np.linspace(0.0, c.length, samples)) for c in curves]
+    trees = [cKDTree(c.points) for c in curves]
+    k = len(curves)
+    d = np.zeros((k, k))
+    for i in range(k):
+        for j in range(k):
+            if i != j:
+                d[i, j] = trees[j].query(pts[i])[0].mean()
+    return 0.5 * (d + d.T)
+
+
+def _order_open(curves):
+    """Order open curves side by side: start at an extreme curve, then by distance from it."""
+    d = _distance_matrix(curves)
+    first = int(np.argmax(d.sum(axis=1)))
+    order = [int(i) for i in np.argsort(d[first], kind="stable")]
+    ordered = [curves[i] for i in order]
+    oriented = [ordered[0]]
+    for c in ordered[1:]:
+        prev = oriented[-1]
+        same = np.linalg.norm(c.points[0] - prev.points[0]) + np.linalg.norm(c.points[-1] - prev.points[-1])
+        flip = np.linalg.norm(c.points[-1] - prev.points[0]) + np.linalg.norm(c.points[0] - prev.points[-1])
+        oriented.append(c.reversed() if flip < same else c)
+    return oriented
+
+
+def _order_closed(curves):
+    """Order nested rings from the outermost in, all turning the same way as the outermost."""
+    areas = np.array([np.linalg.norm(c.vector_area()) for c in curves])
+    order = np.argsort(-areas, kind="stable")
+    ordered = [curves[i] for i in order]
+    reference = ordered[0].vector_area()
+    return [c if c.vector_area() @ reference > 0 else c.reversed() for c in ordered]
+
+
+def segment_distances(p0, p1, q0, q1):
+    """Distances between segments p0-p1 and q0-q1, row by row ((m, 3) each -> (m,))."""
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a, e = np.einsum("ij,ij->i", d1, d1), np.einsum("ij,ij->i", d2, d2)
+    b, c, f = np.einsum("ij,ij->i", d1, d2), np.einsum("ij,ij->i", d1, r), np.einsum("ij,ij->i", d2, r)
+    denom = a * e - b * b
+    s = np.where(denom > 1e-300, np.clip((b * f - c * e) / np.where(denom > 1e-300, denom, 1.0), 0.0, 1.0), 0.0)
+    t = (b * s + f) / np.maximum(e, 1e-300)
+    t_clipped = np.clip(t, 0.0, 1.0)
+    s = np.where(t != t_clipped, np.clip((b * t_clipped - c) / np.maximum(a, 1e-300), 0.0, 1.0), s)
+    gap = (p0 + s[:, None] * d1) - (q0 + t_clipped[:, None] * d2)
+    return np.linalg.norm(gap, axis=1)
+
+
+def polyline_gap(a, b):
+    """Smallest distance between two polylines (k, 3) and (l, 3), exact on their segments."""
+    reach = 2.0 * max(
+        np.linalg.norm(np.diff(a, axis=0), axis=1).max(), np.linalg.norm(np.diff(b, axis=0), axis=1).max()
+    )
+    pairs = cKDTree(a).query_ball_tree(cKDTree(b), reach)
+    ia = np.repeat(np.arange(len(a)), [len(p) for p in pairs])
+    if len(ia) == 0:
+        return float(cKDTree(b).query(a)[0].min())
+    ib = np.concatenate([np.asarray(p, dtype=int) for p in pairs if p])
+    sa = np.concatenate([ia - 1, ia])
+    sb = np.concatenate([ib, ib])
+    sa, sb = np.concatenate([sa, sa]), np.concatenate([sb - 1, sb])
+    keep = (sa >= 0) & (sa < len(a) - 1) & (sb >= 0) & (sb < len(b) - 1)
+    sa, sb = sa[keep], sb[keep]
+    return float(segment_distances(a[sa], a[sa + 1], b[sb], b[sb + 1]).min())
+
+
+def _check_crossings(curves, diagonal):
+    """Raise InputError when two creases touch or cross (closer than 1e-6 of the diagonal)."""
+    tol = 1e-6 * diagonal
+    for i in range(len(curves)):
+        for j in range(i + 1, len(curves)):
+            if polyline_gap(curves[i].points, curves[j].points) <= tol:
+                a, b = curves[i].name or f"#{i}", curves[j].name or f"#{j}"
+                raise InputError(f"creases {a} and {b} cross or touch; creases must not meet, redraw them side by side")
+
+
+def prepare_creases(curves):
+    """Validate, order by adjacency and orient a set of crease curves.
+
+    Parameters
+    ----------
+    curves : list of CreaseCurve
+        In any order and orientation.
+
+    Returns
+    -------
+    list of CreaseCurve
+        Ordered so that curve i neighbours curves i - 1 and i + 1 (open
+        curves: side by side from one extreme; rings: from the outermost in)
+        and oriented consistently (open curves start on the same side; rings
+        turn the same way).
+
+    Raises
+    ------
+    InputError
+        Fewer than two curves, zero-length curves, a mix of open and closed
+        curves, or curves that cross.
+    """
+    if len(curves) < 2:
+        raise InputError(f"found {len(curves)} crease curve(s); at least two are needed to span a sheet")
+    allpts = np.concatenate([c.points for c in curves])
+    diagonal = float(np.linalg.norm(allpts.max(axis=0) - allpts.min(axis=0)))
+    for i, c in enumerate(curves):
+        if c.length <= 1e-9 * max(diagonal, 1e-300):
+            raise InputError(f"crease {c.name or f'#{i}'} has zero length; delete it or redraw it")
+    kinds = {c.closed for c in curves}
+    if len(kinds) > 1:
+        n_closed = sum(c.closed for c in curves)
+        raise InputError(
+            f"{n_closed} creases are closed and {len(curves) - n_closed} open; use all open curves or all closed rings"
+        )
+    _check_crossings(curves, diagonal)
+    return _order_closed(curves) if curves[0].closed else _order_open(curves)

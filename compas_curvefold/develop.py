@@ -1,0 +1,159 @@
+"""Generate the developable folded mesh between the creases (paper §3.2), Kangaroo mirror.
+
+Goals, as in the paper's Grasshopper definition (its Figure 2):
+
+* **Planarize** on every quad of the strip mesh -- the line elements between
+  two curves then describe a developable strip;
+* **OnCurve** holds every vertex on its crease curve;
+* **EqualLength** over each crease's segments keeps them from degenerating
+  into triangles;
+* **Anchor** fixes the end points of every open crease (one point of the
+  outer ring for closed creases, which removes the free spin).
+
+Planarize starts low and slides up (a geometric :class:`~compas_curvefold.solver.Ramp`),
+then the solve goes on at full strength; the sum of sector angles at every
+interior vertex is recorded each iteration so it can be watched approaching
+2 pi.
+"""
+
+import time
+from dataclasses import asdict
+from dataclasses import dataclass
+
+import numpy as np
+
+from compas_curvefold import goals
+from compas_curvefold.curves import CurveSet
+from compas_curvefold.errors import InputError
+from compas_curvefold.metrics import boundary_vertices
+from compas_curvefold.metrics import corner_angle_sums
+from compas_curvefold.metrics import face_planarity
+from compas_curvefold.solver import KangarooSolver
+from compas_curvefold.solver import Ramp
+from compas_curvefold.solver import run
+
+
+@dataclass
+class DevelopSettings:
+    """Strengths and iterations of the generation solve (Kangaroo units: weights).
+
+    Attributes
+    ----------
+    iterations : int
+        Solver iterations (the paper stops at 50-100; planarity needs more).
+    planarize_start, planarize_end : float
+        Planarize strength at the first iteration and at the end of the ramp.
+    ramp_iterations : int
+        Length of the ramp; ``None`` for half of ``iterations``.
+    on_curve : float
+    equal_length : float
+    anchor : float
+    damping : float
+        Kangaroo's momentum damping.
+    """
+
+    iterations: int = 2000
+    planarize_start: float = 3.0
+    planarize_end: float = 3000.0
+    ramp_iterations: int = None
+    on_curve: float = 1.0
+    equal_length: float = 1.0
+    anchor: float = 10000.0
+    damping: float = 0.9
+
+    def check(self):
+        """Raise InputError on settings no solve can use."""
+        if int(self.iterations) < 1:
+            raise InputError(f"iterations is {self.iterations}; give at least 1")
+        for name in ("planarize_start", "planarize_end", "on_curve", "equal_length", "anchor"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0:
+                raise InputError(f"{name} strength is {value}; strengths are finite and >= 0")
+        if not 0.0 <= self.damping <= 1.0:
+            raise InputError(f"damping is {self.damping}; give a value between 0 and 1")
+
+    def as_dict(self):
+        """JSON-ready settings."""
+        return asdict(self)
+
+
+@dataclass
+class DevelopResult:
+    """The folded strip mesh and how the solve went.
+
+    Attributes
+    ----------
+    mesh : StripMesh
+        Same topology as the input, relaxed vertices.
+    history : dict
+        Per-iteration ``iteration``, ``movement``, ``max_move``, ``residual:<Goal>``,
+        ``angle_defect_max`` and ``planarity_max`` (DESIGN.md §4 definitions).
+    iterations : int
+    seconds : float
+    """
+
+    mesh: object
+    history: dict
+    iterations: int
+    seconds: float
+
+
+def generation_goals(mesh, curves, settings):
+    """The Planarize, OnCurve, EqualLength and Anchor goals of a strip mesh.
+
+    Returns
+    -------
+    list of goals.Goal
+        In the order Planarize, OnCurve, EqualLength, Anchor.
+    """
+    n = len(mesh.vertices)
+    planarize = goals.Planarize(mesh.faces, settings.planarize_start)
+    on_curve = goals.OnCurve(np.arange(n), CurveSet(curves), mesh.vertex_curve, settings.on_curve)
+    segments, curve_of_segment = mesh.curve_edges()
+    equal = goals.EqualLength(segments, curve_of_segment, settings.equal_length)
+    fixed = mesh.end_vertices() if not mesh.closed else mesh.rows[:1, 0]
+    anchor = goals.Anchor(fixed, mesh.vertices[fixed], settings.anchor)
+    return [planarize, on_curve, equal, anchor]
+
+
+def developability_monitor(faces, n):
+    """A solver monitor recording the largest angle defect and face planarity."""
+    interior = ~boundary_vertices(faces, n)
+
+    def monitor(x):
+        sums = corner_angle_sums(x, faces)[interior]
+        defect = float(np.abs(sums - 2 * np.pi).max()) if sums.size else 0.0
+        return {"angle_defect_max": defect, "planarity_max": float(face_planarity(x, faces).max())}
+
+    return monitor
+
+
+def develop(mesh, curves, settings=None, progress=None):
+    """Relax a strip mesh towards a developable folded mesh with Kangaroo's goals.
+
+    Parameters
+    ----------
+    mesh : StripMesh
+        The untouched strip mesh (``mesh.strip_mesh``).
+    curves : list of CreaseCurve
+        The ordered design curves the mesh was built on.
+    settings : DevelopSettings, optional
+    progress : callable, optional
+        ``progress(i, total)`` during the solve.
+
+    Returns
+    -------
+    DevelopResult
+    """
+    settings = settings or DevelopSettings()
+    settings.check()
+    start = time.perf_counter()
+    goal_list = generation_goals(mesh, curves, settings)
+    solver = KangarooSolver(mesh.vertices, goal_list, damping=settings.damping)
+    iterations = int(settings.iterations)
+    ramp_length = iterations // 2 if settings.ramp_iterations is None else int(settings.ramp_iterations)
+    ramp = Ramp(goal_list[0], settings.planarize_start, settings.planarize_end, ramp_length)
+    record_every = max(iterations // 500, 1)
+    monitor = developability_monitor(mesh.faces, len(mesh.vertices))
+    solved = run(solver, iterations, [ramp], monitor=monitor, record_every=record_every, progress=progress)
+    return DevelopResult(mesh.with_vertices(solved.x), solved.history, iterations, time.perf_counter() - start)

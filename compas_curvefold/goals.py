@@ -1,0 +1,266 @@
+"""Kangaroo2 goals, vectorised over index arrays.
+
+A goal acts on ``indices`` (k, m): k instances of m particles each.  Given
+the particle positions ``x`` (n, 3) it returns, for every instance and
+particle, a move vector and a weight, exactly as a Kangaroo2 ``GoalObject``
+fills ``Move[]`` and ``Weighting[]`` (formulas after the public K2Goals
+sources, Dan Piker 2016).  The solver combines them per particle as the
+weighted average sum(w m) / sum(w).  Every goal's weight is its strength,
+except :class:`Length`, whose weight is 2 x strength, as in Kangaroo.
+
+``residual(x)`` reports how far a goal is from its rest state, in model units
+(radians for :class:`Hinge`), as a maximum over its instances: the solver's
+movement converging is not the same as the goals being met.
+"""
+
+import numpy as np
+
+
+def _dot(a, b):
+    return np.einsum("...j,...j->...", a, b)
+
+
+def _cross(a, b):
+    """Row-wise cross product of (k, 3) arrays (np.cross's generality costs more than its work here)."""
+    return np.column_stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ]
+    )
+
+
+def _bend(c0, c1, v01):
+    """Signed angle from c0 to c1 about v01 (all (k, 3)), radians in (-pi, pi]."""
+    axis = v01 / np.linalg.norm(v01, axis=1)[:, None]
+    return np.arctan2(_dot(_cross(c0, c1), axis), _dot(c0, c1))
+
+
+class Goal:
+    """Base class: ``indices`` (k, m) int and a ``strength`` the solver may change."""
+
+    name = "goal"
+
+    def __init__(self, indices, strength):
+        self.indices = np.atleast_2d(np.asarray(indices, dtype=int))
+        self.strength = float(strength)
+
+    def weight(self):
+        """Weight of every move, (k, m)."""
+        return np.full(self.indices.shape, self.strength)
+
+    def moves(self, x):
+        """Move vectors (k, m, 3) and weights (k, m) at positions ``x`` (n, 3)."""
+        raise NotImplementedError
+
+    def residual(self, x):
+        """Largest distance of an instance from its rest state."""
+        m, _ = self.moves(x)
+        return float(np.linalg.norm(m, axis=-1).max()) if m.size else 0.0
+
+
+class Anchor(Goal):
+    """Pull particles to target points (their start positions by default).
+
+    Parameters
+    ----------
+    indices : (k,) int
+    targets : (k, 3) float, optional
+    strength : float
+        Kangaroo's Anchor default in the official examples is 10000.
+    """
+
+    name = "Anchor"
+
+    def __init__(self, indices, targets, strength=10000.0):
+        super().__init__(np.asarray(indices).reshape(-1, 1), strength)
+        self.targets = np.asarray(targets, dtype=float).reshape(-1, 1, 3)
+
+    def moves(self, x):
+        return self.targets - x[self.indices], self.weight()
+
+
+class OnCurve(Goal):
+    """Pull particles to the closest point of their curve.
+
+    Parameters
+    ----------
+    indices : (k,) int
+    curves : curves.CurveSet
+    curve_of : (k,) int
+        Which curve of the set each particle belongs to.
+    strength : float
+    """
+
+    name = "OnCurve"
+
+    def __init__(self, indices, curves, curve_of, strength=1.0):
+        super().__init__(np.asarray(indices).reshape(-1, 1), strength)
+        self.curves = curves
+        self.curve_of = np.asarray(curve_of, dtype=int)
+
+    def moves(self, x):
+        p = x[self.indices[:, 0]]
+        foot, _ = self.curves.closest(p, self.curve_of)
+        return (foot - p)[:, None, :], self.weight()
+
+
+class OnPlane(Goal):
+    """Pull particles to a plane (origin, unit normal); Kangaroo's default plane is World XY."""
+
+    name = "OnPlane"
+
+    def __init__(self, indices, origin=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), strength=1.0):
+        super().__init__(np.asarray(indices).reshape(-1, 1), strength)
+        self.origin = np.asarray(origin, dtype=float)
+        n = np.asarray(normal, dtype=float)
+        self.normal = n / np.linalg.norm(n)
+
+    def moves(self, x):
+        p = x[self.indices]
+        return -_dot(p - self.origin, self.normal)[..., None] * self.normal, self.weight()
+
+
+class Planarize(Goal):
+    """Close the gap between a quad's two diagonals (Kangaroo's Planarize on quads).
+
+    The diagonals P0P2 and P1P3 are taken as infinite lines; with A, B their
+    mutually closest points and F = B - A, P0 and P2 move by +F/2 and P1 and
+    P3 by -F/2: one step translates the diagonals onto each other.
+    """
+
+    name = "Planarize"
+
+    def __init__(self, quads, strength=1.0):
+        super().__init__(quads, strength)
+
+    def gaps(self, x):
+        """F = B - A per quad, (k, 3)."""
+        p = x[self.indices]
+        d1 = p[:, 2] - p[:, 0]
+        d2 = p[:, 3] - p[:, 1]
+        w0 = p[:, 0] - p[:, 1]
+        a, b, c = _dot(d1, d1), _dot(d1, d2), _dot(d2, d2)
+        d, e = _dot(d1, w0), _dot(d2, w0)
+        denom = a * c - b * b
+        ok = denom > 1e-14 * a * c
+        safe = np.where(ok, denom, 1.0)
+        s = np.where(ok, (b * e - c * d) / safe, 0.0)
+        t = np.where(ok, (a * e - b * d) / safe, 0.0)
+        gap = (p[:, 1] + t[:, None] * d2) - (p[:, 0] + s[:, None] * d1)
+        return np.where(ok[:, None], gap, 0.0)
+
+    def moves(self, x):
+        half = 0.5 * self.gaps(x)
+        return np.stack([half, -half, half, -half], axis=1), self.weight()
+
+    def residual(self, x):
+        g = self.gaps(x)
+        return float(np.linalg.norm(g, axis=1).max()) if len(g) else 0.0
+
+
+class EqualLength(Goal):
+    """Make the lines of each group as long as the group's current mean length.
+
+    Parameters
+    ----------
+    lines : (k, 2) int
+    groups : (k,) int, optional
+        Lines with the same group id form one Kangaroo EqualLength goal
+        (here: the segments of one crease curve).  One group by default.
+    strength : float
+    """
+
+    name = "EqualLength"
+
+    def __init__(self, lines, groups=None, strength=1.0):
+        super().__init__(lines, strength)
+        groups = np.zeros(len(self.indices), dtype=int) if groups is None else np.asarray(groups, dtype=int)
+        _, self.groups = np.unique(groups, return_inverse=True)
+
+    def moves(self, x):
+        p = x[self.indices]
+        d = p[:, 1] - p[:, 0]
+        length = np.linalg.norm(d, axis=1)
+        mean = np.bincount(self.groups, length) / np.bincount(self.groups)
+        m = 0.5 * d * (1.0 - mean[self.groups] / np.maximum(length, 1e-300))[:, None]
+        return np.stack([m, -m], axis=1), self.weight()
+
+
+class Length(Goal):
+    """Keep lines at rest lengths (Kangaroo's Length / Spring); weight is 2 x strength."""
+
+    name = "Length"
+
+    def __init__(self, lines, rest_lengths, strength=1.0):
+        super().__init__(lines, strength)
+        self.rest = np.asarray(rest_lengths, dtype=float)
+
+    def weight(self):
+        return np.full(self.indices.shape, 2.0 * self.strength)
+
+    def moves(self, x):
+        p = x[self.indices]
+        d = p[:, 1] - p[:, 0]
+        length = np.linalg.norm(d, axis=1)
+        m = 0.5 * d * (1.0 - self.rest / np.maximum(length, 1e-300))[:, None]
+        return np.stack([m, -m], axis=1), self.weight()
+
+
+def hinge_angles(x, hinges):
+    """Signed bend angle (radians, 0 = flat, in (-pi, pi]) of hinges (k, 4) = (start, end, tip1, tip2)."""
+    p = x[hinges]
+    v01 = p[:, 1] - p[:, 0]
+    return _bend(_cross(p[:, 2] - p[:, 0], v01), _cross(v01, p[:, 3] - p[:, 0]), v01)
+
+
+class Hinge(Goal):
+    """Drive the bend angle between two triangles to a rest angle (Kangaroo's Hinge).
+
+    Particles per instance: hinge start, hinge end, tip of the first
+    triangle, tip of the second.  The bend angle is 0 when the triangles are
+    flat (dihedral pi), so ``rest_angle=0`` unfolds.  The moves follow the
+    triangle normals with cotangent weights (Grinspun et al., "Discrete
+    Shells"; Tachi, "Simulation of rigid origami") and sum to zero.
+    """
+
+    name = "Hinge"
+
+    def __init__(self, hinges, rest_angle=0.0, strength=1.0):
+        super().__init__(hinges, strength)
+        self.rest = np.broadcast_to(np.asarray(rest_angle, dtype=float), (len(self.indices),)).copy()
+
+    def moves(self, x):
+        p = x[self.indices]
+        v01 = p[:, 1] - p[:, 0]
+        v02 = p[:, 2] - p[:, 0]
+        v03 = p[:, 3] - p[:, 0]
+        v21 = p[:, 1] - p[:, 2]
+        v31 = p[:, 1] - p[:, 3]
+        l2 = _dot(v01, v01)[:, None]
+        h0 = np.linalg.norm(v02 - _dot(v02, v01)[:, None] / l2 * v01, axis=1)
+        h1 = np.linalg.norm(v03 - _dot(v03, v01)[:, None] / l2 * v01, axis=1)
+        h = 0.5 / (h0 + h1)
+        c0 = _cross(v02, v01)
+        c1 = _cross(v01, v03)
+        n0, n1 = np.linalg.norm(c0, axis=1), np.linalg.norm(c1, axis=1)
+        err = _bend(c0, c1, v01) - self.rest
+        cot0u, cot0v = _dot(v02, v01) / n0, _dot(v21, v01) / n0
+        cot1u, cot1v = _dot(v03, v01) / n1, _dot(v31, v01) / n1
+        scale = (err * h * 0.5)[:, None]
+        a0, a1 = c0 * scale, c1 * scale
+        m = np.stack(
+            [
+                cot0v[:, None] * a0 + cot1v[:, None] * a1,
+                cot0u[:, None] * a0 + cot1u[:, None] * a1,
+                -(cot0v + cot0u)[:, None] * a0,
+                -(cot1v + cot1u)[:, None] * a1,
+            ],
+            axis=1,
+        )
+        return m, self.weight()
+
+    def residual(self, x):
+        err = hinge_angles(x, self.indices) - self.rest
+        return float(np.abs(err).max()) if len(err) else 0.0

@@ -1,0 +1,209 @@
+"""Kangaroo2's projection solver, vectorised.
+
+The update rule reproduces Kangaroo2 (as reverse-engineered and matched to
+machine precision by kangaroo-py, T. Oberbichler 2022):
+
+1. every particle moves by its velocity;
+2. every goal returns moves m and weights w at the new positions;
+3. a particle with a pull moves by a = sum(w m) / sum(w), its velocity grows
+   by a and is multiplied by ``damping`` (0.9) when a opposes it;
+   a particle with no pull stops.
+
+:func:`run` iterates a fixed number of times under strength
+:class:`Ramp` schedules (the paper starts Planarize low and slides it up);
+:func:`zombie` runs to a movement threshold -- Kangaroo's criterion, checked
+every 10th iteration: mean squared velocity below ``threshold`` -- or to a
+maximum iteration count, like Kangaroo's Zombie solver.
+"""
+
+from dataclasses import dataclass
+from dataclasses import field
+from typing import Callable
+from typing import Dict
+from typing import List
+from typing import Optional
+
+import numpy as np
+
+
+@dataclass
+class Ramp:
+    """Slide a goal's strength from ``start`` to ``end`` over ``iterations``, geometrically.
+
+    After ``iterations`` the strength stays at ``end``.  A geometric ramp
+    raises the strength by the same factor every iteration, which keeps the
+    low-strength phase (where line elements can slide between the curves) as
+    long as the high-strength one.
+    """
+
+    goal: object
+    start: float
+    end: float
+    iterations: int
+
+    def strength(self, i):
+        """Strength at iteration ``i`` (0-based)."""
+        if self.iterations <= 0 or i >= self.iterations:
+            return self.end
+        f = i / self.iterations
+        if self.start > 0 and self.end > 0:
+            return float(self.start * (self.end / self.start) ** f)
+        return float(self.start + (self.end - self.start) * f)
+
+
+@dataclass
+class SolveResult:
+    """Positions and what happened on the way.
+
+    Attributes
+    ----------
+    x : (n, 3) float
+    iterations : int
+    converged : bool
+        True when the movement threshold was reached (zombie) -- movement, not
+        the goals' satisfaction; see ``history`` for the residuals.
+    history : dict of str -> list of float
+        ``movement`` (mean squared velocity), ``max_move`` (largest step, model
+        units), ``residual:<Goal>`` per goal class, and whatever the monitor adds.
+    """
+
+    x: np.ndarray
+    iterations: int
+    converged: bool
+    history: Dict[str, List[float]] = field(default_factory=dict)
+
+
+class KangarooSolver:
+    """A particle system and its goals.
+
+    Parameters
+    ----------
+    x : (n, 3) float
+        Start positions (copied).
+    goals : list of goals.Goal
+    damping : float
+        Velocity factor applied when a step opposes the velocity (Kangaroo: 0.9).
+    """
+
+    def __init__(self, x, goals, damping=0.9):
+        self.x = np.array(x, dtype=float)
+        self.v = np.zeros_like(self.x)
+        self.goals = list(goals)
+        self.damping = float(damping)
+        self._index = np.concatenate([g.indices.ravel() for g in self.goals])
+
+    def step(self):
+        """One iteration; returns the step a (n, 3) applied to the particles."""
+        n = len(self.x)
+        self.x += self.v
+        moves, weights = [], []
+        for g in self.goals:
+            m, w = g.moves(self.x)
+            moves.append((m * w[..., None]).reshape(-1, 3))
+            weights.append(w.ravel())
+        wm = np.concatenate(moves)
+        w = np.bincount(self._index, np.concatenate(weights), minlength=n)
+        force = np.stack([np.bincount(self._index, wm[:, j], minlength=n) for j in range(3)], axis=1)
+        pulled = np.any(force != 0.0, axis=1)
+        a = np.zeros_like(self.x)
+        a[pulled] = force[pulled] / w[pulled, None]
+        self.x += a
+        self.v += a
+        opposing = np.einsum("ij,ij->i", a, self.v) < 0.0
+        self.v[opposing] *= self.damping
+        self.v[~pulled] = 0.0
+        return a
+
+    def residuals(self):
+        """Each goal's residual at the current positions, keyed ``residual:<name>``."""
+        out = {}
+        for g in self.goals:
+            key = f"residual:{g.name}"
+            out[key] = max(out.get(key, 0.0), g.residual(self.x))
+        return out
+
+    def movement(self):
+        """Mean squared velocity (Kangaroo's convergence measure)."""
+        return float(np.mean(np.einsum("ij,ij->i", self.v, self.v)))
+
+
+def _record(history, solver, a, monitor):
+    history.setdefault("movement", []).append(solver.movement())
+    history.setdefault("max_move", []).append(float(np.linalg.norm(a, axis=1).max()))
+    for key, value in solver.residuals().items():
+        history.setdefault(key, []).append(value)
+    if monitor is not None:
+        for key, value in monitor(solver.x).items():
+            history.setdefault(key, []).append(float(value))
+
+
+def run(
+    solver,
+    iterations,
+    ramps=(),
+    monitor: Optional[Callable] = None,
+    record_every=1,
+    progress: Optional[Callable] = None,
+):
+    """Iterate ``iterations`` times under strength ramps (Kangaroo's live Solver, stopped by hand).
+
+    Parameters
+    ----------
+    solver : KangarooSolver
+    iterations : int
+    ramps : sequence of Ramp
+    monitor : callable, optional
+        ``monitor(x) -> dict`` of extra figures for the history (e.g. angle-sum deviation).
+    record_every : int
+        Record the history every this many iterations (and at the last).
+    progress : callable, optional
+        ``progress(i, iterations)``, called every 10 % of the run.
+
+    Returns
+    -------
+    SolveResult
+    """
+    history: Dict[str, List[float]] = {"iteration": []}
+    tick = max(iterations // 10, 1)
+    for i in range(iterations):
+        for r in ramps:
+            r.goal.strength = r.strength(i)
+        a = solver.step()
+        if i % record_every == 0 or i == iterations - 1:
+            history["iteration"].append(i + 1)
+            _record(history, solver, a, monitor)
+        if progress is not None and (i + 1) % tick == 0:
+            progress(i + 1, iterations)
+    return SolveResult(solver.x.copy(), iterations, False, history)
+
+
+def zombie(solver, threshold=1e-15, max_iterations=10000, monitor=None, record_every=10, progress=None):
+    """Run to convergence like Kangaroo's Zombie solver.
+
+    Stops when, at a 10th iteration, the mean squared velocity is below
+    ``threshold`` (model units squared per iteration squared), or after
+    ``max_iterations``.
+
+    Returns
+    -------
+    SolveResult
+        ``converged`` tells which of the two stopped it.
+    """
+    history: Dict[str, List[float]] = {"iteration": []}
+    tick = max(max_iterations // 10, 1)
+    converged = False
+    i = 0
+    for i in range(max_iterations):
+        a = solver.step()
+        if i % record_every == 0:
+            history["iteration"].append(i + 1)
+            _record(history, solver, a, monitor)
+        if progress is not None and (i + 1) % tick == 0:
+            progress(i + 1, max_iterations)
+        if i % 10 == 9 and solver.movement() < threshold:
+            converged = True
+            break
+    if history["iteration"] and history["iteration"][-1] != i + 1:
+        history["iteration"].append(i + 1)
+        _record(history, solver, a, monitor)
+    return SolveResult(solver.x.copy(), i + 1, converged, history)

@@ -1,0 +1,595 @@
+"""The fabrication and visual outputs, each read back by an independent reader.
+
+SVG: xml.etree and svgpathtools parse it, cairosvg renders it.  DXF: ezdxf
+reads and audits it.  .3dm: rhino3dm (Python) and the rhino3dm npm package
+under node (a separate binding) read it.  PNG: matplotlib decodes it.  HTML:
+html.parser reads it and headless Chromium loads it where installed.
+"""
+
+import base64
+import io
+import json
+import re
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+from html.parser import HTMLParser
+from pathlib import Path
+
+import cairosvg
+import ezdxf
+import matplotlib.image
+import numpy as np
+import pytest
+import rhino3dm
+import svgpathtools
+from fab_fixtures import cylinder_fold
+from fab_fixtures import ring_pleat
+from fab_fixtures import with_mixed_crease
+from hypothesis import given
+from hypothesis import settings
+from hypothesis import strategies as st
+
+from compas_curvefold.errors import InputError
+from compas_curvefold.io.drawing import boundary_loops
+from compas_curvefold.io.drawing import chain_edges
+from compas_curvefold.io.drawing import crease_runs
+from compas_curvefold.io.dxf import write_dxf
+from compas_curvefold.io.html import write_report_html
+from compas_curvefold.io.preview import angle_sum_deviation
+from compas_curvefold.io.preview import write_preview_png
+from compas_curvefold.io.rhino_result import write_result_3dm
+from compas_curvefold.io.svg import MARGIN_MM
+from compas_curvefold.io.svg import USER_UNITS_PER_MM
+from compas_curvefold.io.svg import write_svg
+from compas_curvefold.nurbs import NurbsSurfaceData
+from compas_curvefold.sheets import sheets_summary
+from compas_curvefold.sheets import split_into_sheets
+from compas_curvefold.sheets import write_sheets_dxf
+from compas_curvefold.sheets import write_sheets_svg
+
+SVG = "{http://www.w3.org/2000/svg}"
+NPM_RHINO3DM = "8.35.0"
+DESIGN_LAYERS = [
+    "target_surface",
+    "design_creases",
+    "folded_mesh",
+    "rulings",
+    "flat_pattern",
+    "flat_mountain",
+    "flat_valley",
+    "flat_boundary",
+]
+
+
+@pytest.fixture(scope="module")
+def strip():
+    return cylinder_fold()
+
+
+@pytest.fixture(scope="module")
+def mixed():
+    return with_mixed_crease(cylinder_fold(), 2)
+
+
+@pytest.fixture(scope="module")
+def ring():
+    return ring_pleat()
+
+
+def crease_curves(result):
+    """Crease curve index -> its crease edge indices, ordered along the curve by flat x (open strips)."""
+    curves = {}
+    for curve in np.unique(result.edge_curve[result.edge_kind == "crease"]):
+        edges = np.flatnonzero((result.edge_curve == curve) & (result.edge_kind == "crease"))
+        curves[int(curve)] = edges[np.argsort(result.flat[result.edges[edges]].mean(axis=1)[:, 0])]
+    return curves
+
+
+def runs_along(result, edges):
+    """Assignments of the runs of equal assignment along ordered edges."""
+    labels = list(result.assignment[edges])
+    return [label for i, label in enumerate(labels) if i == 0 or label != labels[i - 1]]
+
+
+# --------------------------------------------------------------------------- SVG
+
+
+def test_svg_has_true_physical_size_at_scale(strip, tmp_path):
+    path = tmp_path / "pattern.svg"
+    write_svg(path, strip, scale=1 / 20)
+    root = ET.parse(path).getroot()
+    width, height = (float(root.get(name).removesuffix("mm")) for name in ("width", "height"))
+    assert root.get("width").endswith("mm") and root.get("height").endswith("mm")
+    box = np.array([float(v) for v in root.get("viewBox").split()])
+    assert box == pytest.approx(np.array([0, 0, width, height]) * USER_UNITS_PER_MM)
+    extent = np.ptp(strip.flat, axis=0) * 1000 / 20
+    assert [width, height] == pytest.approx(extent + 2 * MARGIN_MM, abs=1e-3)
+    outline = np.array([p.split(",") for p in root.find(f".//{SVG}polygon").get("points").split()], dtype=float)
+    assert np.ptp(outline, axis=0) / USER_UNITS_PER_MM == pytest.approx(extent, abs=1e-3)
+
+
+def test_svg_vertices_stay_apart_under_origami_simulator_merge_tolerance(tmp_path):
+    fine = cylinder_fold(divisions=96)
+    path = tmp_path / "pattern.svg"
+    write_svg(path, fine, scale=1 / 50)
+    root = ET.parse(path).getroot()
+    ends = np.array(
+        [[float(line.get(k)) for k in ("x1", "y1")] for line in root.iter(f"{SVG}line")]
+        + [[float(line.get(k)) for k in ("x2", "y2")] for line in root.iter(f"{SVG}line")]
+    )
+    points = np.unique(ends, axis=0)
+    gaps = np.linalg.norm(points[:, None] - points[None], axis=-1) + np.eye(len(points)) * 1e9
+    spacing_mm = np.linalg.norm(np.diff(fine.flat[:2], axis=0)) * 1000 / 50
+    assert spacing_mm < 3, "the fixture is finer than Origami Simulator's 3-unit tolerance read as mm"
+    assert gaps.min() > 3
+
+
+def test_svg_units_come_from_the_result_or_the_caller(strip, tmp_path):
+    millimetres = cylinder_fold(units="Millimeters")
+    inches = write_svg(tmp_path / "a.svg", cylinder_fold(units="Inches"))
+    assert inches["pattern_mm"] == pytest.approx(np.ptp(strip.flat, axis=0) * 25.4)
+    explicit = write_svg(tmp_path / "b.svg", millimetres, units_to_mm=2.0)
+    assert explicit["pattern_mm"] == pytest.approx(np.ptp(strip.flat, axis=0) * 2.0)
+    with pytest.raises(InputError, match="units_to_mm"):
+        write_svg(tmp_path / "c.svg", cylinder_fold(units="Parsecs"))
+    with pytest.raises(InputError, match="scale"):
+        write_svg(tmp_path / "d.svg", strip, scale=0)
+
+
+def test_svg_colours_and_opacity_follow_origami_simulator(mixed, tmp_path):
+    path = tmp_path / "pattern.svg"
+    write_svg(path, mixed, scale=0.1)
+    root = ET.parse(path).getroot()
+    expected = {"M": "#ff0000", "V": "#0000ff"}
+    lines = root.findall(f".//{SVG}line")
+    assert len(lines) == np.count_nonzero(np.isin(mixed.edge_kind, ["crease", "ruling"]))
+    for line in lines:
+        edge = int(line.get("data-edge"))
+        kind = mixed.edge_kind[edge]
+        colour = "#ffff00" if kind == "ruling" else expected[mixed.assignment[edge]]
+        assert line.get("stroke") == colour
+        assert line.get("stroke-opacity") == "1"
+        assert float(line.get("opacity")) == pytest.approx(abs(mixed.fold_angle[edge]) / 180, abs=1e-6)
+    strokes = {element.get("stroke") for element in root.iter() if element.get("stroke")}
+    assert strokes == {"#000000", "#ff0000", "#0000ff", "#ffff00"}
+
+
+def test_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
+    path = tmp_path / "pattern.svg"
+    write_svg(path, mixed, scale=0.1)
+    root = ET.parse(path).getroot()
+    groups = root.findall(f".//{SVG}g[@class='crease']")
+    curves = crease_curves(mixed)
+    assert sorted(g.get("id") for g in groups) == sorted(f"crease-{c}" for c in curves)
+    for group in groups:
+        edges = curves[int(group.get("data-curve"))]
+        runs = group.findall(f"{SVG}g[@class='crease-run']")
+        assert [run.get("data-assignment") for run in runs] in (
+            runs_along(mixed, edges),
+            runs_along(mixed, edges)[::-1],
+        )
+        drawn = [int(line.get("data-edge")) for run in runs for line in run.findall(f"{SVG}line")]
+        assert sorted(drawn) == sorted(edges)
+        for run in runs:
+            ends = [(line.get("x1"), line.get("y1"), line.get("x2"), line.get("y2")) for line in run]
+            assert all(a[2:] == b[:2] for a, b in zip(ends[:-1], ends[1:])), "a run is one chain of lines"
+    assert len(root.find(f".//{SVG}g[@id='crease-2']").findall(f"{SVG}g")) == 2
+
+
+def test_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
+    for result, loops in ((strip, 1), (ring, 2)):
+        path = tmp_path / "pattern.svg"
+        write_svg(path, result, scale=0.5)
+        paths, attributes = svgpathtools.svg2paths(str(path))
+        stroke = [a.get("stroke") for a in attributes]
+        assert stroke.count("#000000") == loops
+        crease_length = sum(p.length() for p, s in zip(paths, stroke) if s in ("#ff0000", "#0000ff"))
+        creases = result.edges[result.edge_kind == "crease"]
+        expected = np.linalg.norm(np.diff(result.flat[creases], axis=1), axis=-1).sum() * 500 * USER_UNITS_PER_MM
+        assert crease_length == pytest.approx(expected, rel=1e-6)
+        boundary = [p for p, s in zip(paths, stroke) if s == "#000000"]
+        assert sum(len(p) for p in boundary) == np.count_nonzero(result.edge_kind == "boundary")
+
+
+def test_svg_renders_with_cairosvg_in_its_colours_and_size(strip, tmp_path):
+    path = tmp_path / "pattern.svg"
+    info = write_svg(path, strip, scale=0.1)
+    png = cairosvg.svg2png(url=str(path), dpi=96, background_color="white")
+    image = matplotlib.image.imread(io.BytesIO(png), format="png")[..., :3]
+    assert image.shape[1] == pytest.approx(info["width_mm"] / 25.4 * 96, abs=1)
+    assert image.shape[0] == pytest.approx(info["height_mm"] / 25.4 * 96, abs=1)
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    reddish = (r > g + 0.2) & (np.abs(g - b) < 0.1)
+    bluish = (b > r + 0.2) & (np.abs(r - g) < 0.1)
+    dark = (r < 0.3) & (g < 0.3) & (b < 0.3)
+    assert reddish.sum() > 50 and bluish.sum() > 50 and dark.sum() > 50
+
+
+# --------------------------------------------------------------------------- DXF
+
+
+def test_dxf_reads_back_audited_with_layers_and_units(mixed, tmp_path):
+    path = tmp_path / "pattern.dxf"
+    write_dxf(path, mixed, scale=0.1)
+    doc = ezdxf.readfile(path)
+    auditor = doc.audit()
+    assert not auditor.has_errors
+    assert doc.header["$INSUNITS"] == 4
+    layers = {layer.dxf.name: layer for layer in doc.layers}
+    assert {"CUT", "SCORE_MOUNTAIN", "SCORE_VALLEY", "RULINGS"} <= set(layers)
+    types = {name: layers[name].dxf.linetype.upper() for name in ("CUT", "SCORE_MOUNTAIN", "SCORE_VALLEY")}
+    assert types["CUT"] == "CONTINUOUS" and len(set(types.values())) == 3
+    assert all(name in doc.linetypes for name in types.values())
+    assert layers["RULINGS"].is_off() and layers["RULINGS"].dxf.plot == 0
+    msp = doc.modelspace()
+    runs = [a for edges in crease_curves(mixed).values() for a in runs_along(mixed, edges)]
+    assert len(msp.query('LWPOLYLINE[layer=="SCORE_MOUNTAIN"]')) == runs.count("M")
+    assert len(msp.query('LWPOLYLINE[layer=="SCORE_VALLEY"]')) == runs.count("V")
+    assert len(msp.query('LINE[layer=="RULINGS"]')) == np.count_nonzero(mixed.edge_kind == "ruling")
+    cut = msp.query('LWPOLYLINE[layer=="CUT"]')
+    assert len(cut) == 1 and cut[0].closed
+    assert len(cut[0]) == np.count_nonzero(mixed.edge_kind == "boundary")
+    corners = np.array([p[:2] for p in cut[0].get_points()])
+    assert np.ptp(corners, axis=0) == pytest.approx(np.ptp(mixed.flat, axis=0) * 100)
+    notes = " ".join(e.text for e in msp.query("MTEXT"))
+    assert "this face" in notes and "back face" in notes
+
+
+def test_dxf_ring_has_outer_and_hole_loops(ring, tmp_path):
+    path = tmp_path / "ring.dxf"
+    write_dxf(path, ring, units_to_mm=1.0)
+    doc = ezdxf.readfile(path)
+    assert not doc.audit().has_errors
+    loops = doc.modelspace().query('LWPOLYLINE[layer=="CUT"]')
+    assert len(loops) == 2 and all(loop.closed for loop in loops)
+    radii = sorted(np.linalg.norm([p[:2] for p in loop.get_points()], axis=1).mean() for loop in loops)
+    assert radii == pytest.approx([0.3, 0.9])
+    creases = doc.modelspace().query('LWPOLYLINE[layer=="SCORE_MOUNTAIN" | layer=="SCORE_VALLEY"]')
+    assert len(creases) == 3 and all(c.closed for c in creases)
+
+
+# --------------------------------------------------------------------------- .3dm
+
+
+@pytest.fixture(scope="module")
+def surface_data():
+    net = np.array([[[i / 3, j / 3, i * j / 9] for j in range(4)] for i in range(4)])
+    knots = np.array([0, 0, 0, 1, 1, 1], dtype=float)
+    return NurbsSurfaceData(3, 3, net, np.ones((4, 4)), knots, knots)
+
+
+@pytest.fixture(scope="module")
+def result_3dm(strip, surface_data, tmp_path_factory):
+    path = tmp_path_factory.mktemp("rhino") / "result.3dm"
+    write_result_3dm(path, strip, surface_data)
+    return path
+
+
+def expected_layer_counts(result):
+    runs = [a for edges in crease_curves(result).values() for a in runs_along(result, edges)]
+    return {
+        "target_surface": 1,
+        "design_creases": len(result.design_curves),
+        "folded_mesh": 1,
+        "rulings": int(np.count_nonzero(result.edge_kind == "ruling")),
+        "flat_pattern": 1,
+        "flat_mountain": runs.count("M"),
+        "flat_valley": runs.count("V"),
+        "flat_boundary": 1,
+    }
+
+
+def test_3dm_read_back_with_rhino3dm(strip, result_3dm):
+    model = rhino3dm.File3dm.Read(str(result_3dm))
+    names = [layer.Name for layer in model.Layers]
+    assert names == DESIGN_LAYERS
+    assert model.Settings.ModelUnitSystem == rhino3dm.UnitSystem.Meters
+    objects = list(model.Objects)
+    counts = {name: sum(o.Attributes.LayerIndex == i for o in objects) for i, name in enumerate(names)}
+    assert counts == expected_layer_counts(strip)
+    surface = next(o.Geometry for o in objects if names[o.Attributes.LayerIndex] == "target_surface")
+    point = surface.PointAt(0.3, 0.7)
+    assert [point.X, point.Y, point.Z] == pytest.approx([0.3, 0.7, 0.21])
+    mesh = next(o for o in objects if o.Attributes.Name == "folded mesh")
+    assert np.array_equal(np.array(json.loads(mesh.Attributes.GetUserString("vertices_json"))), strip.folded)
+    assert mesh.Geometry.Faces.QuadCount == len(strip.faces)
+
+
+def test_3dm_creases_carry_fold_angles_and_lie_beside_the_model(strip, result_3dm):
+    model = rhino3dm.File3dm.Read(str(result_3dm))
+    creases = [o for o in model.Objects if o.Attributes.Name.startswith("crease ")]
+    curves = crease_curves(strip)
+    assert sorted(int(o.Attributes.GetUserString("crease_index")) for o in creases) == sorted(curves)
+    for obj in creases:
+        strings = dict(obj.Attributes.GetUserStrings())
+        edges = curves[int(strings["crease_index"])]
+        angles = strip.fold_angle[edges]
+        assert float(strings["fold_angle_deg_min"]) == pytest.approx(angles.min())
+        assert float(strings["fold_angle_deg_max"]) == pytest.approx(angles.max())
+        assert float(strings["fold_angle_deg"]) == pytest.approx(angles.mean())
+        assert strings["assignment"] == strip.assignment[edges[0]]
+        offset = np.array(json.loads(strings["flat_offset"]))
+        ends = strip.flat[strip.edges[edges[[0, -1]]]].reshape(-1, 2)
+        ends = ends[[np.argmin(ends[:, 0]), np.argmax(ends[:, 0])]] + offset
+        start, end = obj.Geometry.PointAtStart, obj.Geometry.PointAtEnd
+        got = sorted([[start.X, start.Y, start.Z], [end.X, end.Y, end.Z]])
+        assert np.allclose(got, np.column_stack([ends, [0, 0]]), atol=1e-6)
+        assert ends[:, 0].min() > strip.folded[:, 0].max()
+
+
+def node_rhino3dm():
+    """The npm rhino3dm package, installed once per version under /tmp; None without node/npm."""
+    node, npm = shutil.which("node"), shutil.which("npm")
+    if not node or not npm:
+        return None
+    prefix = Path("/tmp") / f"compas-curvefold-npm-rhino3dm-{NPM_RHINO3DM}"
+    package = prefix / "node_modules" / "rhino3dm"
+    if not (package / "package.json").is_file():
+        command = [npm, "install", "--prefix", str(prefix), f"rhino3dm@{NPM_RHINO3DM}", "--no-audit", "--no-fund"]
+        done = subprocess.run(command, capture_output=True, text=True, timeout=300)
+        if done.returncode != 0:
+            return None
+    return node, package
+
+
+NODE_READER = """
+const rhino3dm = require(process.argv[2]);
+const fs = require('fs');
+rhino3dm().then((rh) => {
+  const doc = rh.File3dm.fromByteArray(new Uint8Array(fs.readFileSync(process.argv[3])));
+  const layers = [];
+  for (let i = 0; i < doc.layers().count; i++) layers.push(doc.layers().get(i).name);
+  const objects = [];
+  for (let i = 0; i < doc.objects().count; i++) {
+    const item = doc.objects().get(i);
+    const attributes = item.attributes();
+    const geometry = item.geometry();
+    objects.push({
+      layer: attributes.layerIndex,
+      name: attributes.name,
+      crease: attributes.getUserString('crease_index'),
+      start: geometry.pointAtStart === undefined ? null : geometry.pointAtStart,
+      end: geometry.pointAtEnd === undefined ? null : geometry.pointAtEnd,
+    });
+  }
+  process.stdout.write(JSON.stringify({ layers, objects }));
+});
+"""
+
+
+def test_3dm_read_back_with_the_npm_rhino3dm_binding(strip, result_3dm, tmp_path):
+    found = node_rhino3dm()
+    if found is None:
+        pytest.skip("node/npm or the npm rhino3dm package are not available")
+    node, package = found
+    script = tmp_path / "read.js"
+    script.write_text(NODE_READER)
+    done = subprocess.run(
+        [node, str(script), str(package), str(result_3dm)], capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 0, done.stderr
+    data = json.loads(done.stdout)
+    assert data["layers"] == DESIGN_LAYERS
+    counts = {name: sum(o["layer"] == i for o in data["objects"]) for i, name in enumerate(data["layers"])}
+    assert counts == expected_layer_counts(strip)
+    designs = [o for o in data["objects"] if o["name"].startswith("design curve ")]
+    for obj in designs:
+        curve = strip.design_curves[int(obj["name"].split()[-1])]
+        assert np.allclose(obj["start"], curve[0]) and np.allclose(obj["end"], curve[-1])
+    creases = {int(o["crease"]) for o in data["objects"] if o["name"].startswith("crease ")}
+    assert creases == set(crease_curves(strip))
+
+
+# --------------------------------------------------------------------------- sheets
+
+
+def test_sheets_name_the_smallest_sheet_when_one_column_is_too_big(strip):
+    with pytest.raises(InputError, match=r"at least \d+ x \d+ mm") as error:
+        split_into_sheets(strip, sheet_size_mm=(600, 400), scale=1.0)
+    width, height = map(int, re.search(r"at least (\d+) x (\d+) mm", str(error.value)).groups())
+    assert width > 600 and height > 400
+    assert split_into_sheets(strip, sheet_size_mm=(width, height), scale=1.0)
+    with pytest.raises(InputError):
+        split_into_sheets(strip, sheet_size_mm=(width - 20, height - 20), scale=1.0)
+
+
+def test_sheets_split_along_rulings_into_pieces_that_fit(strip):
+    pieces = split_into_sheets(strip, sheet_size_mm=(600, 400), scale=0.5)
+    assert len(pieces) > 1
+    faces = np.concatenate([piece.faces for piece in pieces])
+    assert np.array_equal(np.sort(faces), np.arange(len(strip.faces)))
+    corners = strip.flat[strip.faces] * 500
+    for piece in pieces:
+        placed = np.vstack(piece.cut)
+        assert placed.min() >= 0 and np.all(placed.max(axis=0) <= np.array(piece.sheet_size_mm))
+        inner = piece.place(corners[piece.faces].reshape(-1, 2))
+        assert np.all(inner.min(axis=0) >= 5 - 1e-9) and np.all(inner.max(axis=0) <= np.array([595, 395]) + 1e-9)
+        moved = piece.place(strip.flat[:2] * 500)
+        assert np.linalg.norm(moved[1] - moved[0]) == pytest.approx(np.linalg.norm(strip.flat[1] - strip.flat[0]) * 500)
+    assert sum(len(p.mountain) + len(p.valley) for p in pieces) == len(pieces) * len(crease_curves(strip))
+
+
+def test_sheets_labels_match_across_each_cut(strip):
+    pieces = split_into_sheets(strip, sheet_size_mm=(600, 400), scale=0.5, tab_width_mm=10)
+    seen = {}
+    for piece in pieces:
+        for text, position, _ in piece.labels:
+            back = (position - piece.offset_mm) @ np.linalg.inv(piece.place(np.eye(2)) - piece.offset_mm)
+            seen.setdefault(text, []).append((piece.number, back))
+    strips = len(strip.design_curves) - 1
+    assert len(seen) == (len(pieces) - 1) * strips
+    for text, places in seen.items():
+        assert len(places) == 2 and places[0][0] != places[1][0], text
+        assert np.allclose(places[0][1], places[1][1])
+    tabs = sum(len(p.tab_folds) for p in pieces)
+    assert tabs == (len(pieces) - 1) * strips
+    assert all(len(p.cut) == 1 for p in pieces)
+
+
+def test_sheets_keep_a_pattern_that_fits_whole(strip, ring):
+    for result in (strip, ring):
+        pieces = split_into_sheets(result, sheet_size_mm=(2000, 2000), scale=1.0)
+        assert len(pieces) == 1 and not pieces[0].labels and not pieces[0].tab_folds
+        assert len(pieces[0].cut) == (2 if result.closed else 1)
+
+
+def test_sheets_cut_a_ring_where_it_closes_too(ring, tmp_path):
+    pieces = split_into_sheets(ring, sheet_size_mm=(420, 297), scale=0.5)
+    assert len(pieces) > 2
+    assert all(len(piece.cuts) == 2 for piece in pieces)
+    assert pieces[0].cuts[0] == pieces[-1].cuts[-1]
+    summary = sheets_summary(pieces)
+    assert summary["sheets"] == len(pieces) and summary["sheet_size_mm"] == [420, 297]
+    assert all(max(p["size_mm"]) <= 420 and min(p["size_mm"]) <= 297 for p in summary["pieces"])
+
+
+def test_sheet_files_read_back(strip, tmp_path):
+    pieces = split_into_sheets(strip, sheet_size_mm=(600, 400), scale=0.5)
+    paths = write_sheets_svg(tmp_path / "sheets", pieces)
+    assert [p.name for p in paths] == [f"sheet_{i:02d}.svg" for i in range(1, len(pieces) + 1)]
+    for path, piece in zip(paths, pieces):
+        root = ET.parse(path).getroot()
+        assert (root.get("width"), root.get("height")) == ("600mm", "400mm")
+        texts = [t.text for t in root.iter(f"{SVG}text")]
+        assert sorted(label for label, _, _ in piece.labels) == sorted(texts[:-1])
+    dxf = tmp_path / "sheets.dxf"
+    write_sheets_dxf(dxf, pieces)
+    doc = ezdxf.readfile(dxf)
+    assert not doc.audit().has_errors and doc.header["$INSUNITS"] == 4
+    msp = doc.modelspace()
+    for piece in pieces:
+        prefix = f"SHEET_{piece.number}_"
+        assert len(msp.query(f'LWPOLYLINE[layer=="{prefix}CUT"]')) == 1
+        assert len(msp.query(f'TEXT[layer=="{prefix}LABELS"]')) == len(piece.labels)
+        assert doc.layers.get(prefix + "RULINGS").is_off()
+        assert doc.layers.get(prefix + "FRAME").dxf.plot == 0 and doc.layers.get(prefix + "CUT").dxf.plot == 1
+
+
+# --------------------------------------------------------------------------- PNG and HTML
+
+
+def test_angle_sum_deviation_is_zero_on_an_exact_fold(strip, ring):
+    assert angle_sum_deviation(strip).max() < 1e-9
+    assert angle_sum_deviation(ring).max() > 0.1
+
+
+def test_preview_png_decodes_with_and_without_history(strip, tmp_path):
+    solved = cylinder_fold()
+    solved.history = {"movement": list(np.geomspace(1, 1e-8, 30)), "planarity": list(np.geomspace(1e-2, 1e-12, 30))}
+    for result, name in ((solved, "history.png"), (strip, "empty.png")):
+        path = tmp_path / name
+        write_preview_png(path, result, dpi=50)
+        image = matplotlib.image.imread(path)[..., :3]
+        assert image.shape[:2] == (500, 700)
+        r, g, b = image[..., 0], image[..., 1], image[..., 2]
+        assert np.sum((r > 0.8) & (g < 0.3) & (b < 0.3)) > 20 and np.sum((b > 0.8) & (r < 0.3) & (g < 0.3)) > 20
+
+
+class _Page(HTMLParser):
+    """Tags, resource addresses and table cells (header and data, nested tables too) of a page."""
+
+    def __init__(self):
+        super().__init__()
+        self.tags, self.sources, self.cells, self.headers = [], [], [], []
+        self._open = []
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append(tag)
+        attrs = dict(attrs)
+        self.sources += [attrs[key] for key in ("src", "href") if key in attrs]
+        if tag in ("td", "th"):
+            self._open.append([tag, ""])
+
+    def handle_data(self, data):
+        if self._open:
+            self._open[-1][1] += data
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th"):
+            kind, text = self._open.pop()
+            (self.cells if kind == "td" else self.headers).append(text.strip())
+
+
+@pytest.fixture(scope="module")
+def page_folder(strip, tmp_path_factory):
+    """A folder holding a small preview.png, for the report pages."""
+    folder = tmp_path_factory.mktemp("page")
+    write_preview_png(folder / "preview.png", strip, dpi=40)
+    return folder
+
+
+def test_report_html_is_self_contained_with_marks(strip, page_folder):
+    preview = page_folder / "preview.png"
+    failing = cylinder_fold()
+    failing.report["edge_length_drift_max"] = 0.5
+    failing.report["sheets"] = sheets_summary(split_into_sheets(failing, scale=0.5))
+    for result, mark in ((strip, "pass"), (failing, "fail")):
+        path = page_folder / f"report-{mark}.html"
+        summary = write_report_html(path, result)
+        page = _Page()
+        page.feed(path.read_text(encoding="utf-8"))
+        assert "script" not in page.tags and "link" not in page.tags
+        assert page.sources and all(source.startswith("data:image/png;base64,") for source in page.sources)
+        assert base64.b64decode(page.sources[0].split(",", 1)[1]) == preview.read_bytes()
+        for key in ("mode", "vertices", "faces", "edge_length_drift_max", "iterations"):
+            assert key in page.cells
+        drift = page.cells.index("edge_length_drift_max")
+        assert mark in page.cells[drift + 3]
+        assert summary["passed"] is (mark == "pass")
+    pieces = failing.report["sheets"]["pieces"]
+    assert "pieces" in page.cells and {"number", "rotation_deg", "cuts"} <= set(page.headers)
+    assert page.cells.count("A, B") == sum(piece["cuts"] == ["A", "B"] for piece in pieces) > 0
+
+
+@pytest.mark.skipif(not Path("/usr/bin/chromium").exists(), reason="headless Chromium is not installed")
+def test_report_html_loads_in_headless_chromium(strip, page_folder):
+    path = page_folder / "report.html"
+    write_report_html(path, strip)
+    command = ["/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom", path.as_uri()]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0
+    assert "Harness" in done.stdout and 'src="data:image/png;base64,' in done.stdout
+    assert "Uncaught" not in done.stderr and "ERR_FILE_NOT_FOUND" not in done.stderr
+
+
+def test_loops_helper_orients_outer_ccw_and_hole_cw(ring):
+    outer, hole = boundary_loops(ring)
+    area = []
+    for loop in (outer, hole):
+        x, y = ring.flat[loop[:-1]].T
+        area.append(0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)))
+    assert area[0] > 0 > area[1] and abs(area[0]) > abs(area[1])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(3, 40), st.booleans(), st.randoms(use_true_random=False))
+def test_chain_edges_recovers_a_shuffled_path_or_cycle(count, closed, random):
+    labels = random.sample(range(1000), count + 1)
+    edges = [(labels[i], labels[i + 1]) for i in range(count)]
+    if closed:
+        edges[-1] = (labels[count - 1], labels[0])
+    edges = [edge[::-1] if random.random() < 0.5 else edge for edge in edges]
+    random.shuffle(edges)
+    (vertices, order, is_closed), *rest = chain_edges(np.array(edges))
+    assert not rest and is_closed == closed
+    assert sorted(order) == list(range(count))
+    for a, b, edge in zip(vertices[:-1], vertices[1:], order):
+        assert {a, b} == set(edges[edge])
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.booleans(), min_size=32, max_size=32))
+def test_closed_crease_splits_into_one_run_per_assignment_change(flips):
+    ring = ring_pleat(divisions=32)
+    edges = np.flatnonzero((ring.edge_curve == 2) & (ring.edge_kind == "crease"))
+    middle = ring.flat[ring.edges[edges]].mean(axis=1)
+    edges = edges[np.argsort(np.arctan2(middle[:, 1], middle[:, 0]))]
+    ring.assignment[edges[np.array(flips)]] = "M"
+    labels = ring.assignment[edges]
+    changes = int(np.sum(labels != np.roll(labels, 1)))
+    runs = [run for run in crease_runs(ring) if run.curve == 2]
+    assert len(runs) == max(changes, 1)
+    assert sorted(np.concatenate([run.edges for run in runs])) == sorted(edges)
+    assert all(len(set(ring.assignment[run.edges])) == 1 for run in runs)
+    assert all(run.closed == (changes == 0) for run in runs)

@@ -1,0 +1,63 @@
+"""Kangaroo's update rule, ramps and the Zombie stopping rule."""
+
+import numpy as np
+import pytest
+
+from compas_curvefold import goals
+from compas_curvefold.solver import KangarooSolver
+from compas_curvefold.solver import Ramp
+from compas_curvefold.solver import run
+from compas_curvefold.solver import zombie
+
+
+def test_one_step_is_the_weighted_average_of_the_moves():
+    x = np.array([[0.0, 0.0, 0.0]])
+    solver = KangarooSolver(x, [goals.Anchor([0], [[1.0, 0, 0]], 1.0), goals.Anchor([0], [[0, 4.0, 0]], 3.0)])
+    a = solver.step()
+    assert a[0] == pytest.approx([0.25, 3.0, 0.0])
+    assert solver.v[0] == pytest.approx([0.25, 3.0, 0.0])
+
+
+def test_damping_applies_only_when_the_step_opposes_the_velocity():
+    solver = KangarooSolver(np.zeros((1, 3)), [goals.Anchor([0], [[1.0, 0, 0]], 1.0)])
+    solver.v[:] = [2.0, 0, 0]
+    solver.step()
+    # moved by v to x = 2, pulled back by a = -1: v = 2 - 1 = 1, opposing a -> damped
+    assert solver.x[0, 0] == pytest.approx(1.0)
+    assert solver.v[0, 0] == pytest.approx(0.9)
+
+
+def test_zombie_converges_on_springs_between_anchors_and_says_so():
+    x = np.array([[0, 0, 0], [0.3, 0.2, 0], [2, 0, 0]], float)
+    g = [goals.Anchor([0, 2], x[[0, 2]], 10000), goals.Length([[0, 1], [1, 2]], [0.8, 0.8], 1.0)]
+    result = zombie(KangarooSolver(x, g), threshold=1e-15, max_iterations=5000)
+    assert result.converged
+    assert result.iterations % 10 == 0
+    assert result.x[1] == pytest.approx([1.0, 0.0, 0.0], abs=1e-5)
+    assert result.history["residual:Length"][-1] == pytest.approx(0.1, abs=1e-3)
+
+
+def test_zombie_stops_at_the_iteration_cap_when_it_cannot_converge():
+    x = np.array([[0, 0, 0], [0.3, 0.2, 0], [2, 0, 0]], float)
+    g = [goals.Anchor([0, 2], x[[0, 2]], 10000), goals.Length([[0, 1], [1, 2]], [1.0, 1.0], 1.0)]
+    result = zombie(KangarooSolver(x, g), threshold=1e-30, max_iterations=30)
+    assert not result.converged
+    assert result.iterations == 30
+
+
+def test_ramp_is_geometric_and_holds_its_end():
+    g = goals.Planarize([[0, 1, 2, 3]], 0.0)
+    r = Ramp(g, 0.01, 100.0, 4)
+    assert [r.strength(i) for i in range(6)] == pytest.approx([0.01, 0.1, 1.0, 10.0, 100.0, 100.0])
+
+
+def test_run_applies_ramps_and_records_a_monitor():
+    x = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0.4], [0, 1, 0]], float)
+    planarize = goals.Planarize([[0, 1, 2, 3]], 0.0)
+    anchor = goals.Anchor([0, 1, 2, 3], x, 1.0)
+    result = run(
+        KangarooSolver(x, [planarize, anchor]), 50, [Ramp(planarize, 0.1, 10.0, 20)], monitor=lambda y: {"z2": y[2, 2]}
+    )
+    assert planarize.strength == 10.0
+    assert len(result.history["z2"]) == 50
+    assert result.history["residual:Planarize"][-1] < 0.1 * result.history["residual:Planarize"][0]
