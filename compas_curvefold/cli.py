@@ -35,24 +35,19 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message}; see 'curvefold {self.prog.split()[-1]} --help'")
 
 
-def _positive_divisions(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise InputError(f"--divisions {text!r} is not a whole number; give e.g. --divisions 32") from None
-    if value < 2:
-        raise InputError(f"--divisions is {value}; give at least 2 segments per crease")
-    return value
+def _whole_number(least, example):
+    """An argparse type: a whole number >= ``least``."""
 
+    def convert(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number; give e.g. {example}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"{value} is too small; give at least {least}")
+        return value
 
-def _iterations(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise InputError(f"--iterations {text!r} is not a whole number; give e.g. --iterations 2000") from None
-    if value < 1:
-        raise InputError(f"--iterations is {value}; give at least 1")
-    return value
+    return convert
 
 
 def _build_parser():
@@ -63,8 +58,8 @@ def _build_parser():
     def solve_options(p):
         p.add_argument("--out", default=None, help="output folder (default: ./curvefold-<name>)")
         p.add_argument("--mode", default="kangaroo", help="kangaroo (the paper's goals)")
-        p.add_argument("--divisions", type=_positive_divisions, default=32, help="segments along every crease")
-        p.add_argument("--iterations", type=_iterations, default=None, help="generation iterations")
+        p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
+        p.add_argument("--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations")
         p.add_argument("--quiet", action="store_true", help="print only the final table")
 
     demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
@@ -99,8 +94,9 @@ def _progress(say):
     return progress
 
 
-def print_table(report, out=sys.stdout):
-    """The harness figures as a short aligned table."""
+def print_table(report, out=None):
+    """The harness figures as a short aligned table (on stdout by default)."""
+    out = out or sys.stdout
     width = max(len(label) for _, label in TABLE_KEYS)
     for key, label in TABLE_KEYS:
         value = report.get(key)

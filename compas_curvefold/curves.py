@@ -116,26 +116,60 @@ class CurveSet:
         self._tree = cKDTree(np.column_stack([points, owner * self.separation]))
 
     def closest(self, points, curve_of):
-        """Closest points (m, 3) of ``points`` (m, 3) on curves ``curve_of`` (m,), and their arc lengths (m,)."""
+        """Closest points (m, 3) on curves ``curve_of`` (m,) to ``points`` (m, 3), and their arc lengths (m,)."""
+        foot, s, _ = self.track(points, curve_of)
+        return foot, s
+
+    def track(self, points, curve_of, hint=None, window=4):
+        """Closest points, as :meth:`closest`, searched first near the segments of a previous call.
+
+        Parameters
+        ----------
+        points : (m, 3) float
+        curve_of : (m,) int
+        hint : (m,) int, optional
+            Segment indices returned by an earlier call: only the
+            ``2 * window + 1`` segments around each hint are searched, and the
+            k-d tree is asked only where the best of them lies on the edge of
+            that window.  Solvers pass the previous iteration's segments.
+        window : int
+
+        Returns
+        -------
+        foot : (m, 3) float
+        s : (m,) float
+            Arc lengths of the foot points along their curves.
+        segment : (m,) int
+            Global segment index of each foot point (the hint for the next call).
+        """
         points = np.asarray(points, dtype=float)
         curve_of = np.asarray(curve_of, dtype=int)
-        _, nearest = self._tree.query(np.column_stack([points, curve_of * self.separation]))
         first, last = self.offset[curve_of], self.offset[curve_of + 1] - 2
-        best = np.full(len(points), np.inf)
-        foot = np.empty_like(points)
-        s = np.empty(len(points))
-        for start in (nearest - 1, nearest):
-            a = np.minimum(np.maximum(start, first), last)
-            pa, ab = self.points[a], self.points[a + 1] - self.points[a]
-            t = np.einsum("ij,ij->i", points - pa, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-            t = np.minimum(np.maximum(t, 0.0), 1.0)
-            q = pa + t[:, None] * ab
-            d = np.einsum("ij,ij->i", points - q, points - q)
-            better = d < best
-            best[better] = d[better]
-            foot[better] = q[better]
-            s[better] = (self.arclength[a] + t * (self.arclength[a + 1] - self.arclength[a]))[better]
-        return foot, s
+        if hint is None:
+            _, nearest = self._tree.query(np.column_stack([points, curve_of * self.separation]))
+            return self._project(points, first, last, nearest + np.arange(-1, 1)[:, None])
+        foot, s, segment = self._project(
+            points, first, last, np.asarray(hint)[None, :] + np.arange(-window, window + 1)[:, None]
+        )
+        lost = (np.abs(segment - hint) >= window) & (segment > first) & (segment < last)
+        if np.any(lost):
+            foot[lost], s[lost], segment[lost] = self.track(points[lost], curve_of[lost])
+        return foot, s, segment
+
+    def _project(self, points, first, last, candidates):
+        """Best projection of every point onto its candidate segments ((c, m) global indices)."""
+        a = np.minimum(np.maximum(candidates, first), last)
+        pa = self.points[a]
+        ab = self.points[a + 1] - pa
+        rel = points[None] - pa
+        t = np.clip(np.einsum("cij,cij->ci", rel, ab) / np.maximum(np.einsum("cij,cij->ci", ab, ab), 1e-300), 0.0, 1.0)
+        q = pa + t[..., None] * ab
+        gap = points[None] - q
+        best = np.argmin(np.einsum("cij,cij->ci", gap, gap), axis=0)
+        cols = np.arange(points.shape[0])
+        seg, tb = a[best, cols], t[best, cols]
+        s = self.arclength[seg] + tb * (self.arclength[seg + 1] - self.arclength[seg])
+        return q[best, cols], s, seg
 
 
 def _distance_matrix(curves, samples=64):

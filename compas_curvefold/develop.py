@@ -56,7 +56,7 @@ class DevelopSettings:
     planarize_start: float = 3.0
     planarize_end: float = 3000.0
     ramp_iterations: int = None
-    on_curve: float = 1.0
+    on_curve: float = 2.0
     equal_length: float = 1.0
     anchor: float = 10000.0
     damping: float = 0.9
@@ -153,7 +153,7 @@ def develop(mesh, curves, settings=None, progress=None):
     iterations = int(settings.iterations)
     ramp_length = iterations // 2 if settings.ramp_iterations is None else int(settings.ramp_iterations)
     ramp = Ramp(goal_list[0], settings.planarize_start, settings.planarize_end, ramp_length)
-    record_every = max(iterations // 500, 1)
+    record_every = max(iterations // 200, 1)
     monitor = developability_monitor(mesh.faces, len(mesh.vertices))
     solved = run(solver, iterations, [ramp], monitor=monitor, record_every=record_every, progress=progress)
     return DevelopResult(mesh.with_vertices(solved.x), solved.history, iterations, time.perf_counter() - start)

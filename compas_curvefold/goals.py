@@ -99,10 +99,11 @@ class OnCurve(Goal):
         super().__init__(np.asarray(indices).reshape(-1, 1), strength)
         self.curves = curves
         self.curve_of = np.asarray(curve_of, dtype=int)
+        self._segments = None
 
     def moves(self, x):
         p = x[self.indices[:, 0]]
-        foot, _ = self.curves.closest(p, self.curve_of)
+        foot, _, self._segments = self.curves.track(p, self.curve_of, hint=self._segments)
         return (foot - p)[:, None, :], self.weight()
 
 

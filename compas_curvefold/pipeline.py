@@ -226,8 +226,47 @@ def _plain(value):
     return value
 
 
+def _write_result_3dm(path, result):
+    from compas_curvefold.io.rhino_result import write_result_3dm
+
+    surface = result.surface.to_nurbs() if result.surface is not None else None
+    write_result_3dm(path, result, surface_data=surface)
+
+
+def _write_svg(path, result):
+    from compas_curvefold.io.svg import write_svg
+
+    write_svg(path, result, scale=result.report.get("scale", 1.0))
+
+
+def _write_dxf(path, result):
+    from compas_curvefold.io.dxf import write_dxf
+
+    write_dxf(path, result, scale=result.report.get("scale", 1.0))
+
+
+def _write_preview(path, result):
+    from compas_curvefold.io.preview import write_preview_png
+
+    write_preview_png(path, result)
+
+
+def _write_html(path, result):
+    from compas_curvefold.io.html import write_report_html
+
+    write_report_html(path, result, images=("preview.png",))
+
+
 def default_writers():
-    """File name -> writer for every output of the folder."""
+    """File name -> writer for every output of the folder, in writing order (the page inlines the preview)."""
     from compas_curvefold.io.fold import write_fold
 
-    return {"pattern.fold": write_fold, "report.json": write_report_json}
+    return {
+        "pattern.fold": write_fold,
+        "report.json": write_report_json,
+        "result.3dm": _write_result_3dm,
+        "pattern.svg": _write_svg,
+        "pattern.dxf": _write_dxf,
+        "preview.png": _write_preview,
+        "report.html": _write_html,
+    }

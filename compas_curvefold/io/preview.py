@@ -104,6 +104,18 @@ def _deviation_panel(figure, axes, result, deviation, norm):
     figure.colorbar(image, ax=axes, label="|folded - flat angle sum| [deg]")
 
 
+def _stage_offsets(history):
+    """Iteration numbers of every series, each stage (``<stage>:...``) following the one before."""
+    offsets, start = {}, 0
+    for name in history:
+        stage = name.split(":", 1)[0] if ":" in name else ""
+        if stage not in offsets:
+            offsets[stage] = start
+            iterations = history.get(f"{stage}:iteration" if stage else "iteration") or []
+            start += int(iterations[-1]) if len(iterations) else 0
+    return offsets
+
+
 def _history_panel(axes, history):
     series = {
         name: np.asarray(values, dtype=float)
@@ -116,11 +128,15 @@ def _history_panel(axes, history):
         axes.text(0.5, 0.5, "no iterative solve recorded", ha="center", va="center", transform=axes.transAxes)
         axes.set_axis_off()
         return
+    offsets = _stage_offsets(history)
     for name, values in series.items():
-        axes.plot(np.arange(1, len(values) + 1), np.where(values > 0, values, np.nan), label=name)
+        stage = name.split(":", 1)[0] if ":" in name else ""
+        counter = np.asarray(history.get(f"{stage}:iteration" if stage else "iteration") or [], dtype=float)
+        x = counter + offsets[stage] if len(counter) == len(values) else np.arange(1, len(values) + 1)
+        axes.plot(x, np.where(values > 0, values, np.nan), label=name, linewidth=1)
     axes.set_yscale("log")
-    axes.set_xlabel("iteration")
-    axes.set_ylabel("value")
+    axes.set_xlabel("iteration (generation, then unfolding)")
+    axes.set_ylabel("value (model units; rad for angles)")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize="x-small", ncol=2 if len(series) > 6 else 1)
 

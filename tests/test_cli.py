@@ -1,0 +1,201 @@
+"""The ``curvefold`` command: demo, run, validate, and bad input (exit 2, one line, nothing written)."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+import rhino3dm
+
+from compas_curvefold.cases import case_model
+from compas_curvefold.cases import write_case_3dm
+from compas_curvefold.cli import main
+from compas_curvefold.io.rhino import write_model
+from compas_curvefold.nurbs import interpolate_curve
+from compas_curvefold.surfaces import HyparSurface
+
+FAST = ["--divisions", "8", "--iterations", "300", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def case_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("case") / "hypar_waves.3dm"
+    write_case_3dm("hypar-waves", str(path))
+    return path
+
+
+def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), *FAST]) == 0
+    names = {"pattern.fold", "report.json", "result.3dm", "pattern.svg", "pattern.dxf", "preview.png", "report.html"}
+    assert names <= set(os.listdir(out))
+    report = json.loads((out / "report.json").read_text())
+    for key in (
+        "mode",
+        "vertices",
+        "faces",
+        "planarity_max",
+        "angle_defect_max",
+        "edge_length_drift_max",
+        "flatness_max",
+        "crease_deviation_max",
+        "crease_deviation_rms",
+        "iterations",
+        "converged",
+        "seconds",
+    ):
+        assert key in report
+    assert report["vertices"] == 7 * 9
+    assert "max angle defect" in capsys.readouterr().out
+
+
+def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", str(case_file), "--out", str(out), *FAST]) == 0
+    capsys.readouterr()
+    code = main(["validate", str(out / "pattern.fold")])
+    text = capsys.readouterr().out
+    report = json.loads((out / "report.json").read_text())
+    assert f"{report['planarity_max']:.3e}" in text
+    assert code in (0, 1) and (code == 0) == ("all limits met" in text)
+
+
+def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
+    assert main(["run", str(case_file), "--out", str(tmp_path / "o"), "--divisions", "6", "--iterations", "50"]) == 0
+    out = capsys.readouterr().out
+    assert "NurbsSurface on layer 'surface'" in out
+    assert "develop" in out and "iterations" in out
+
+
+def curve(points, closed=False):
+    return interpolate_curve(np.asarray(points, float), degree=3, closed=closed)
+
+
+def line(y, z=0.0, x0=-0.4, x1=0.4):
+    x = np.linspace(x0, x1, 6)
+    return curve(np.column_stack([x, np.full(6, y), np.full(6, z)]))
+
+
+def ring(r):
+    t = np.linspace(0, 2 * np.pi, 17)
+    p = np.column_stack([r * np.cos(t), r * np.sin(t), 0 * t])
+    p[-1] = p[0]
+    return curve(p, closed=True)
+
+
+def model_file(tmp_path, curves, surfaces=1, layers=True):
+    path = tmp_path / "model.3dm"
+    srf = HyparSurface(1.0, 0.1).to_nurbs()
+    write_model(
+        str(path),
+        srf,
+        curves,
+        surface_layer="surface" if layers else "Default",
+        crease_layer="creases" if layers else "Default",
+    )
+    if surfaces > 1:
+        model = rhino3dm.File3dm.Read(str(path))
+        from compas_curvefold.nurbs import surface_data_to_rhino
+
+        model.Objects.AddSurface(surface_data_to_rhino(srf))
+        model.Write(str(path), 8)
+    return path
+
+
+def bad_inputs():
+    return {
+        "missing": (lambda p: p / "nope.3dm", "not found"),
+        "not 3dm": (lambda p: _write(p / "notes.3dm", b"hello, this is text\n"), "3dm"),
+        "truncated": (lambda p: _truncate(model_file(p, [line(-0.2), line(0.2)])), "truncated"),
+        "no surface": (lambda p: _no_surface(p), "surface"),
+        "two surfaces no layer": (
+            lambda p: model_file(p, [line(-0.2), line(0.2)], surfaces=2, layers=False),
+            "surface",
+        ),
+        "one crease": (lambda p: model_file(p, [line(0.0)]), "two"),
+        "crossing": (
+            lambda p: model_file(p, [line(-0.2), curve(np.linspace([-0.4, -0.3, 0], [0.4, 0.3, 0], 5))]),
+            "cros",
+        ),
+        "open and closed": (lambda p: model_file(p, [line(-0.4), ring(0.2)]), "closed"),
+        "zero length": (lambda p: model_file(p, [line(-0.2), line(0.2), _point_curve()]), "length"),
+    }
+
+
+def _write(path, data):
+    path.write_bytes(data)
+    return path
+
+
+def _truncate(path):
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    return path
+
+
+def _no_surface(tmp_path):
+    path = tmp_path / "curves.3dm"
+    model = rhino3dm.File3dm()
+    for y in (-0.2, 0.2):
+        model.Objects.AddCurve(rhino3dm.LineCurve(rhino3dm.Point3d(-1, y, 0), rhino3dm.Point3d(1, y, 0)))
+    model.Write(str(path), 8)
+    return path
+
+
+def _point_curve():
+    from compas_curvefold.nurbs import NurbsCurveData
+
+    return NurbsCurveData(3, np.zeros((4, 3)), np.ones(4), np.array([0, 0, 0, 1, 1, 1.0]))
+
+
+@pytest.mark.parametrize("case", list(bad_inputs()))
+def test_bad_input_gets_one_line_exit_2_and_nothing_written(case, tmp_path, capsys):
+    make, words = bad_inputs()[case]
+    src = make(tmp_path)
+    before = src.read_bytes() if src.exists() else None
+    out = tmp_path / "out"
+    code = main(["run", str(src), "--out", str(out), "--divisions", "4"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith("error: ") and err.count("\n") == 1, err
+    assert "Traceback" not in err
+    assert words in err.lower(), err
+    assert not out.exists()
+    assert (src.read_bytes() if src.exists() else None) == before
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["demo", "--divisions", "1"], "at least 2"),
+        (["demo", "--iterations", "0"], "at least 1"),
+        (["demo", "--divisions", "many"], "whole number"),
+        (["demo", "--mode", "magic"], "unknown mode"),
+        (["demo", "--case", "teapot"], "unknown case"),
+        (["validate", "missing.fold"], "missing.fold"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)
+def test_bad_options_get_one_line_exit_2(argv, words, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1 and words in err
+    assert os.listdir(tmp_path) == []
+
+
+def test_an_output_path_that_is_a_file_is_refused_before_any_work(tmp_path, capsys):
+    target = tmp_path / "taken"
+    target.write_text("keep me")
+    assert main(["demo", "--out", str(target), *FAST]) == 2
+    assert "is a file" in capsys.readouterr().err
+    assert target.read_text() == "keep me"
+
+
+def test_case_models_from_files_match_the_analytic_ones(case_file):
+    from compas_curvefold.pipeline import model_from_3dm
+
+    a, b = model_from_3dm(str(case_file)), case_model("hypar-waves")
+    assert len(a.curves) == len(b.curves)
+    for ca, cb in zip(a.curves, b.curves):
+        assert ca.length == pytest.approx(cb.length, rel=1e-6)
