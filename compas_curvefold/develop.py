@@ -19,6 +19,7 @@ interior vertex is recorded each iteration so it can be watched approaching
 import time
 from dataclasses import asdict
 from dataclasses import dataclass
+from dataclasses import replace
 
 import numpy as np
 
@@ -41,8 +42,12 @@ class DevelopSettings:
     ----------
     iterations : int
         Solver iterations (the paper stops at 50-100; planarity needs more).
-    planarize_start, planarize_end : float
+    planarize_start, planarize_end : float, optional
         Planarize strength at the first iteration and at the end of the ramp.
+        By default 3 and 3000 at 32 divisions, scaled by (divisions / 32)^2:
+        a quad's diagonal gap shrinks with the square of its size while the
+        pull back onto the curves does not, so Kangaroo's weights have to grow
+        with refinement for Planarize to keep the same say.
     ramp_iterations : int
         Length of the ramp; ``None`` for half of ``iterations``.
     on_curve : float
@@ -53,16 +58,23 @@ class DevelopSettings:
     """
 
     iterations: int = 2000
-    planarize_start: float = 3.0
-    planarize_end: float = 3000.0
+    planarize_start: float = None
+    planarize_end: float = None
     ramp_iterations: int = None
     on_curve: float = 2.0
     equal_length: float = 1.0
     anchor: float = 10000.0
     damping: float = 0.9
 
+    def resolved(self, divisions):
+        """A copy with the default Planarize strengths filled in for ``divisions`` segments per crease."""
+        scale = (divisions / 32.0) ** 2
+        start = 3.0 * scale if self.planarize_start is None else self.planarize_start
+        end = 3000.0 * scale if self.planarize_end is None else self.planarize_end
+        return replace(self, planarize_start=float(start), planarize_end=float(end))
+
     def check(self):
-        """Raise InputError on settings no solve can use."""
+        """Raise InputError on settings no solve can use (call on resolved settings)."""
         if int(self.iterations) < 1:
             raise InputError(f"iterations is {self.iterations}; give at least 1")
         for name in ("planarize_start", "planarize_end", "on_curve", "equal_length", "anchor"):
@@ -85,6 +97,8 @@ class DevelopResult:
     ----------
     mesh : StripMesh
         Same topology as the input, relaxed vertices.
+    settings : DevelopSettings
+        The settings used, defaults resolved.
     history : dict
         Per-iteration ``iteration``, ``movement``, ``max_move``, ``residual:<Goal>``,
         ``angle_defect_max`` and ``planarity_max`` (DESIGN.md §4 definitions).
@@ -96,6 +110,7 @@ class DevelopResult:
     history: dict
     iterations: int
     seconds: float
+    settings: DevelopSettings
 
 
 def generation_goals(mesh, curves, settings):
@@ -145,7 +160,8 @@ def develop(mesh, curves, settings=None, progress=None):
     -------
     DevelopResult
     """
-    settings = settings or DevelopSettings()
+    divisions = len(mesh.faces) // (mesh.n_curves - 1)
+    settings = (settings or DevelopSettings()).resolved(divisions)
     settings.check()
     start = time.perf_counter()
     goal_list = generation_goals(mesh, curves, settings)
@@ -156,4 +172,5 @@ def develop(mesh, curves, settings=None, progress=None):
     record_every = max(iterations // 200, 1)
     monitor = developability_monitor(mesh.faces, len(mesh.vertices))
     solved = run(solver, iterations, [ramp], monitor=monitor, record_every=record_every, progress=progress)
-    return DevelopResult(mesh.with_vertices(solved.x), solved.history, iterations, time.perf_counter() - start)
+    seconds = time.perf_counter() - start
+    return DevelopResult(mesh.with_vertices(solved.x), solved.history, iterations, seconds, settings)

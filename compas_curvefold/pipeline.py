@@ -24,6 +24,8 @@ from compas_curvefold.curves import prepare_creases
 from compas_curvefold.develop import DevelopSettings
 from compas_curvefold.develop import develop
 from compas_curvefold.errors import InputError
+from compas_curvefold.exact import ExactSettings
+from compas_curvefold.exact import develop_exact
 from compas_curvefold.mesh import strip_mesh
 from compas_curvefold.metrics import assign_mountain_valley
 from compas_curvefold.metrics import fold_angles
@@ -33,7 +35,7 @@ from compas_curvefold.result import FoldResult
 from compas_curvefold.unfold import UnfoldSettings
 from compas_curvefold.unfold import unfold
 
-MODES = ("kangaroo",)
+MODES = ("kangaroo", "exact")
 """Solve modes :func:`fold` offers."""
 
 
@@ -102,7 +104,44 @@ def _prefixed(prefix, history):
     return {f"{prefix}:{key}": [float(v) for v in values] for key, values in history.items()}
 
 
-def fold(model, divisions=32, mode="kangaroo", develop_settings=None, unfold_settings=None, progress=None):
+def _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell):
+    """Kangaroo mode: develop, then unfold; the folded mesh, flat pattern, report figures, settings and history."""
+    developed = develop(untouched, curves, develop_settings, progress=lambda i, t: tell("develop", i, t))
+    flattened = unfold(developed.mesh, unfold_settings, progress=lambda i, t: tell("unfold", i, t))
+    figures = dict(
+        iterations=developed.iterations + flattened.iterations,
+        develop_iterations=developed.iterations,
+        unfold_iterations=flattened.iterations,
+        converged=bool(flattened.converged),
+        develop_seconds=developed.seconds,
+        unfold_seconds=flattened.seconds,
+    )
+    settings = {"develop": develop_settings.as_dict(), "unfold": unfold_settings.as_dict()}
+    history = {**_prefixed("develop", developed.history), **_prefixed("unfold", flattened.history)}
+    return developed.mesh, flattened.flat, figures, settings, history
+
+
+def _exact_stages(untouched, curves, surface, exact_settings, tell):
+    """Exact mode: the constrained solve and its face-by-face layout; as :func:`_kangaroo_stages`."""
+    solved = develop_exact(untouched, curves, surface, exact_settings, progress=lambda i, t: tell("exact", i, t))
+    figures = dict(
+        iterations=solved.iterations,
+        converged=bool(solved.converged),
+        exact_seconds=solved.seconds,
+        crease_report=solved.crease_report,
+    )
+    return solved.mesh, solved.flat, figures, {"exact": exact_settings.as_dict()}, _prefixed("exact", solved.history)
+
+
+def fold(
+    model,
+    divisions=32,
+    mode="kangaroo",
+    develop_settings=None,
+    unfold_settings=None,
+    progress=None,
+    exact_settings=None,
+):
     """Run the pipeline on a model.
 
     Parameters
@@ -111,11 +150,14 @@ def fold(model, divisions=32, mode="kangaroo", develop_settings=None, unfold_set
     divisions : int
         Segments along every crease (N + 1 vertices on an open crease, N on a ring).
     mode : str
-        ``"kangaroo"``: the paper's goals and solvers.
+        ``"kangaroo"``: the paper's goals and solvers; ``"exact"``: the
+        constrained solve of :mod:`compas_curvefold.exact` (exactly
+        developable, isometric flat pattern).
     develop_settings : DevelopSettings, optional
     unfold_settings : UnfoldSettings, optional
     progress : callable, optional
         ``progress(stage, i, total)`` while a stage works.
+    exact_settings : ExactSettings, optional
 
     Returns
     -------
@@ -130,32 +172,30 @@ def fold(model, divisions=32, mode="kangaroo", develop_settings=None, unfold_set
     curves = prepare_creases(model.curves)
     untouched = strip_mesh(curves, divisions)
     tell = progress or (lambda stage, i, total: None)
-    developed = develop(untouched, curves, develop_settings, progress=lambda i, t: tell("develop", i, t))
-    flattened = unfold(developed.mesh, unfold_settings, progress=lambda i, t: tell("unfold", i, t))
-    result = _fold_result(developed.mesh, flattened.flat, curves)
+    if mode == "exact":
+        stages = _exact_stages(untouched, curves, model.surface, exact_settings or ExactSettings(), tell)
+    else:
+        stages = _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell)
+    folded, flat, figures, settings, history = stages
+    result = _fold_result(folded, flat, curves)
     result.units = model.units
     result.surface = model.surface
     report = measure(result, baseline=(untouched.vertices, untouched.faces))
     report.update(
         mode=mode,
-        iterations=developed.iterations + flattened.iterations,
-        develop_iterations=developed.iterations,
-        unfold_iterations=flattened.iterations,
-        converged=bool(flattened.converged),
+        **figures,
         seconds=time.perf_counter() - clock,
-        develop_seconds=developed.seconds,
-        unfold_seconds=flattened.seconds,
         divisions=int(divisions),
         curves=len(curves),
         closed=bool(untouched.closed),
         units=model.units,
         model=model.name,
         version=__version__,
-        settings={"develop": develop_settings.as_dict(), "unfold": unfold_settings.as_dict()},
+        settings=settings,
         found=list(model.found),
     )
     result.report = report
-    result.history = {**_prefixed("develop", developed.history), **_prefixed("unfold", flattened.history)}
+    result.history = history
     return result
 
 
