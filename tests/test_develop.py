@@ -1,0 +1,52 @@
+"""Generation: Planarize ramps up, creases stay on their curves, settings are checked."""
+
+import numpy as np
+import pytest
+
+from compas_curvefold.cases import case_model
+from compas_curvefold.curves import prepare_creases
+from compas_curvefold.develop import DevelopSettings
+from compas_curvefold.develop import develop
+from compas_curvefold.errors import InputError
+from compas_curvefold.mesh import strip_mesh
+from compas_curvefold.metrics import crease_deviation
+from compas_curvefold.metrics import face_planarity
+
+
+@pytest.fixture(scope="module")
+def saddle_strips():
+    curves = prepare_creases(case_model("saddle-waves").curves)
+    return curves, strip_mesh(curves, 12)
+
+
+def test_planarize_gains_on_the_untouched_mesh_and_creases_stay_close(saddle_strips):
+    curves, mesh = saddle_strips
+    result = develop(mesh, curves, DevelopSettings(iterations=1500))
+    before = face_planarity(mesh.vertices, mesh.faces).max()
+    after = face_planarity(result.mesh.vertices, mesh.faces).max()
+    assert before / after > 3.0
+    diagonal = np.linalg.norm(np.ptp(mesh.vertices, axis=0))
+    assert crease_deviation(result.mesh.vertices, [c.points for c in curves], diagonal)[0] < 0.005
+    # anchors: the ends of every crease did not move
+    ends = mesh.end_vertices()
+    assert np.abs(result.mesh.vertices[ends] - mesh.vertices[ends]).max() < 1e-3 * diagonal
+
+
+def test_fewer_iterations_do_less(saddle_strips):
+    curves, mesh = saddle_strips
+    short = develop(mesh, curves, DevelopSettings(iterations=100))
+    long = develop(mesh, curves, DevelopSettings(iterations=1500))
+    assert face_planarity(long.mesh.vertices, mesh.faces).max() < face_planarity(short.mesh.vertices, mesh.faces).max()
+
+
+def test_default_planarize_strength_scales_with_the_divisions():
+    s = DevelopSettings()
+    assert s.resolved(32).planarize_end == pytest.approx(3000.0)
+    assert s.resolved(64).planarize_end == pytest.approx(12000.0)
+    assert DevelopSettings(planarize_end=5.0).resolved(64).planarize_end == 5.0
+
+
+@pytest.mark.parametrize("field, value", [("iterations", 0), ("on_curve", -1.0), ("damping", 1.5)])
+def test_bad_settings_are_refused(field, value):
+    with pytest.raises(InputError):
+        DevelopSettings(**{field: value}).resolved(16).check()
