@@ -1,0 +1,237 @@
+"""Time the exact solve, and compare its residual-versus-time with other solvers on the same meshes.
+
+Run ``python benchmarks/bench_exact.py`` (``--help`` for sizes).  It prints
+
+* the exact solve on the reference-size case (hypar, 7 wavy creases, 32
+  divisions) and on a large case (about 100k vertices by default): seconds,
+  iterations, the developability figures and the peak memory (tracemalloc's
+  Python-heap peak and the process's maximum resident set);
+* the time each solver needs to bring the developability residual -- the
+  larger of ``metrics`` planarity max and angle-defect max -- below 1e-4,
+  1e-8 and 1e-10 on the same strip mesh: exact mode, the Kangaroo mirror
+  (``develop.develop``), ``scipy.optimize.least_squares`` with a
+  finite-difference Jacobian on the sparsity pattern (``jac_sparsity``; the
+  naive baseline: the same constraints as penalty residuals next to the same
+  closeness residuals) and ShapeOp (``compas_shapeop``: planarity and
+  closeness only; skipped when it does not import), with ratios against the
+  baseline measured in the same run;
+
+and writes ``bench_exact.png`` (residual versus time) next to the script.
+"""
+
+import argparse
+import os
+import resource
+import time
+import tracemalloc
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import least_squares
+
+from compas_curvefold import pattern
+from compas_curvefold import pipeline
+from compas_curvefold import surfaces
+from compas_curvefold.curves import CreaseCurve
+from compas_curvefold.curves import prepare_creases
+from compas_curvefold.develop import DevelopSettings
+from compas_curvefold.develop import develop
+from compas_curvefold.exact import Constraints
+from compas_curvefold.exact import ExactSettings
+from compas_curvefold.exact import Objective
+from compas_curvefold.exact import develop_exact
+from compas_curvefold.mesh import strip_mesh
+from compas_curvefold.metrics import angle_defects
+from compas_curvefold.metrics import face_planarity
+
+THRESHOLDS = (1e-4, 1e-8, 1e-10)
+
+
+def hypar_waves(count, divisions):
+    """The reference-like case: hyperbolic paraboloid (height 0.1 on a unit square), wavy creases."""
+    surface = surfaces.HyparSurface(1.0, 0.1)
+    crease_pattern = pattern.parallel_waves(count=count, amplitude=min(0.02, 0.3 / count))
+    curves = prepare_creases(pipeline.model_from_pattern(surface, crease_pattern).curves)
+    return strip_mesh(curves, divisions), curves, surface
+
+
+def residual(x, faces):
+    """The developability residual: max of planarity max and angle-defect max (metrics definitions)."""
+    return max(float(face_planarity(x, faces).max()), float(np.nanmax(angle_defects(x, faces))))
+
+
+def time_to(trace, threshold):
+    """First time (s) at which a (times, residuals) trace is at or below threshold, or None."""
+    for t, value in zip(*trace):
+        if value <= threshold:
+            return t
+    return None
+
+
+# --------------------------------------------------------------------------- solvers
+
+
+def run_exact(mesh, curves, surface):
+    result = develop_exact(mesh, curves, surface)
+    h = result.history
+    values = np.maximum(h["planarity_max"], h["angle_defect_max"])
+    return list(h["seconds"]), list(values)
+
+
+def run_kangaroo(mesh, curves, iterations=4000):
+    clock = time.perf_counter()
+    stamps = []
+    settings = DevelopSettings(iterations=iterations)
+    solved = develop(mesh, curves, settings, progress=lambda i, total: stamps.append(time.perf_counter() - clock))
+    h = solved.history
+    times = [stamps[min(int(i), len(stamps) - 1)] for i in h["iteration"]]
+    return times, list(np.maximum(h["planarity_max"], h["angle_defect_max"]))
+
+
+def scaled_problem(mesh, curves):
+    """Scaled positions, constraints and objective as the exact solve sets them up."""
+    points = np.concatenate([c.points for c in curves])
+    centre = 0.5 * (points.max(axis=0) + points.min(axis=0))
+    diagonal = float(np.linalg.norm(np.ptp(points, axis=0)))
+    x0 = (mesh.vertices - centre) / diagonal
+    scaled = [CreaseCurve((c.points - centre) / diagonal, closed=c.closed) for c in curves]
+    return x0, Constraints(mesh, x0), Objective(mesh, scaled, x0, ExactSettings(), None, None)
+
+
+def run_least_squares(mesh, curves, penalty=1e3, budgets=(1, 2, 4, 8, 16, 32, 64, 128)):
+    """The naive baseline: penalty least squares, finite differences on the Jacobian's sparsity pattern."""
+    x0, constraints, objective = scaled_problem(mesh, curves)
+
+    def fun(flat):
+        x = flat.reshape(-1, 3)
+        return np.concatenate([penalty * constraints(x, jacobian=False), objective(x, jacobian=False)])
+
+    _, A = constraints(x0)
+    _, J = objective(x0)
+    sparsity = sp.vstack([A, J]).astype(bool).astype(int)
+    times, values = [], []
+    for budget in budgets:
+        clock = time.perf_counter()
+        solved = least_squares(
+            fun,
+            x0.ravel(),
+            jac_sparsity=sparsity,
+            method="trf",
+            tr_solver="lsmr",
+            max_nfev=budget,
+            xtol=1e-15,
+            ftol=1e-15,
+            gtol=1e-15,
+        )
+        times.append(time.perf_counter() - clock)
+        values.append(residual(solved.x.reshape(-1, 3), mesh.faces))
+    return times, values
+
+
+def run_shapeop(mesh, iterations=(1, 3, 10, 30, 100, 300, 1000)):
+    """ShapeOp's plane + closeness constraints (no angle sums); None when compas_shapeop does not import."""
+    try:
+        from compas_shapeop.shapeop import Solver
+    except ImportError as error:
+        print(f"ShapeOp skipped: {error}")
+        return None
+    times, values = [], []
+    for count in iterations:
+        clock = time.perf_counter()
+        solver = Solver()
+        solver.points = mesh.vertices.copy()
+        for face in mesh.faces.tolist():
+            solver.add_plane_constraint(face, weight=1.0)
+        for v in range(len(mesh.vertices)):
+            solver.add_closeness_constraint(v, weight=1e-4)
+        solver.init(dynamic=False, masses=1.0, damping=1.0, timestep=1.0)
+        solver.solve(iterations=count)
+        times.append(time.perf_counter() - clock)
+        values.append(residual(np.asarray(solver.points), mesh.faces))
+    return times, values
+
+
+# --------------------------------------------------------------------------- reports
+
+
+def timed_solve(label, count, divisions):
+    mesh, curves, surface = hypar_waves(count, divisions)
+    tracemalloc.start()
+    clock = time.perf_counter()
+    result = develop_exact(mesh, curves, surface)
+    seconds = time.perf_counter() - clock
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    x = result.mesh.vertices
+    worst = max(entry["deviation_max"] for entry in result.crease_report)
+    print(
+        f"{label}: {len(x)} vertices, {seconds:.2f} s, {result.iterations} iterations, converged {result.converged}, "
+        f"planarity {face_planarity(x, mesh.faces).max():.1e}, "
+        f"angle defect {np.nanmax(angle_defects(x, mesh.faces)):.1e}, "
+        f"crease deviation max {worst:.4f}, peak Python heap {peak / 2**20:.0f} MiB, max RSS {rss:.0f} MiB"
+    )
+
+
+def comparison(count, divisions):
+    mesh, curves, surface = hypar_waves(count, divisions)
+    traces = {
+        "exact": run_exact(mesh, curves, surface),
+        "kangaroo": run_kangaroo(mesh, curves),
+        "least_squares (FD)": run_least_squares(mesh, curves),
+    }
+    shapeop = run_shapeop(mesh)
+    if shapeop is not None:
+        traces["shapeop"] = shapeop
+    baseline = traces["least_squares (FD)"]
+    print(f"\nresidual max(planarity, angle defect) on {len(mesh.vertices)} vertices: seconds to reach (ratio to FD)")
+    print("| solver | " + " | ".join(f"{t:g}" for t in THRESHOLDS) + " | final |")
+    print("|---|" + "---|" * (len(THRESHOLDS) + 1))
+    for name, trace in traces.items():
+        cells = []
+        for threshold in THRESHOLDS:
+            t, base = time_to(trace, threshold), time_to(baseline, threshold)
+            if t is None:
+                cells.append("not reached")
+            elif base is None:
+                cells.append(f"{t:.3g} (FD: not reached)")
+            else:
+                cells.append(f"{t:.3g} ({base / t:.1f}x)")
+        print(f"| {name} | " + " | ".join(cells) + f" | {trace[1][-1]:.1e} |")
+    plot(traces, os.path.join(os.path.dirname(os.path.abspath(__file__)), "bench_exact.png"), len(mesh.vertices))
+
+
+def plot(traces, path, vertices):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(7, 4.5))
+    for name, (times, values) in traces.items():
+        axes.loglog(np.maximum(times, 1e-4), np.maximum(values, 1e-17), marker=".", label=name)
+    for threshold in THRESHOLDS:
+        axes.axhline(threshold, color="grey", lw=0.5, ls="--")
+    axes.set_xlabel("seconds")
+    axes.set_ylabel("max(planarity, angle defect)")
+    axes.set_title(f"developability residual vs time, hypar waves, {vertices} vertices")
+    axes.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    print(f"wrote {path}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--large-curves", type=int, default=26, help="creases of the large case")
+    parser.add_argument("--large-divisions", type=int, default=4000, help="divisions of the large case")
+    parser.add_argument("--skip-large", action="store_true", help="leave out the large case")
+    args = parser.parse_args()
+    timed_solve("reference size", 7, 32)
+    comparison(7, 32)
+    if not args.skip_large:
+        timed_solve("large", args.large_curves, args.large_divisions)
+
+
+if __name__ == "__main__":
+    main()
