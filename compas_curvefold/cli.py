@@ -57,7 +57,9 @@ def _build_parser():
 
     def solve_options(p):
         p.add_argument("--out", default=None, help="output folder (default: ./curvefold-<name>)")
-        p.add_argument("--mode", default="kangaroo", help="kangaroo (the paper's goals)")
+        p.add_argument(
+            "--mode", default="kangaroo", help="kangaroo (the paper's goals, default) or exact (exactly developable)"
+        )
         p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
         p.add_argument("--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations")
         p.add_argument("--quiet", action="store_true", help="print only the final table")

@@ -116,7 +116,7 @@ def _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell)
         develop_seconds=developed.seconds,
         unfold_seconds=flattened.seconds,
     )
-    settings = {"develop": develop_settings.as_dict(), "unfold": unfold_settings.as_dict()}
+    settings = {"develop": developed.settings.as_dict(), "unfold": unfold_settings.as_dict()}
     history = {**_prefixed("develop", developed.history), **_prefixed("unfold", flattened.history)}
     return developed.mesh, flattened.flat, figures, settings, history
 

@@ -1,0 +1,841 @@
+"""Exact mode: a truly developable folded strip mesh and its isometric flat pattern.
+
+The folded mesh solves a constrained nonlinear least-squares problem in the
+vertex positions ``x`` (all coordinates centred and divided by the design
+diagonal):
+
+* **equality constraints** ``c(x) = 0``: every quad planar (the tetrahedron
+  volume of its corners over a fixed size of the quad: the signed distance
+  between its diagonals, relative), the corner angles around every interior
+  vertex summing to 2 pi, and for closed (ring) creases the holonomy of the
+  annulus: the outer boundary, developed through its corner angles, turns by
+  exactly 2 pi and closes (two translation equations);
+* **objective** ``1/2 |r(x)|^2``: every vertex's distance to the tangent line
+  of its design curve at its foot point (re-linearised every iteration, so
+  vertices slide along their curves; the ends of open curves keep their
+  point), a weak pull back along the curve (sliding stays where it helps),
+  a small fairness term (second differences of the displacement along every
+  curve) and optionally the normal distance of the face centres to the
+  target surface.
+
+The solve has three phases, each stopped by a tolerance:
+
+1. **Projection onto the constraints** from the start, and again from a
+   pleated copy of it (interior creases moved alternately off the sheet by
+   ``pleat`` degrees of strip tilt, which picks a mountain/valley pattern):
+   Levenberg-Marquardt on ``c`` with minimum-norm steps
+   ``dx = -A^T (A A^T + lambda I)^-1 c``.  Phase 2 runs from both; the
+   better one goes on to phase 3.
+2. **SQP** with Gauss-Newton Hessians: each step solves the sparse KKT
+   system ``[[J^T J + mu I, A^T], [A, -delta I]]`` (analytic ``A = dc/dx`` and
+   ``J = dr/dx`` assembled without loops over faces; one sparse LU), is
+   brought back onto the constraints by projection steps and accepted when
+   the objective falls, every quad stays convex (rulings do not cross) and
+   the constraints hold to ``optimise_tol``; ``mu`` follows the ratio of actual to
+   predicted decrease.  It stops when the objective's relative decrease or
+   the step falls below its tolerance.
+3. **Final projection**: Gauss-Newton on ``c`` alone with minimum-norm steps,
+   converging quadratically, until planarity and angle defects (measured as
+   :mod:`compas_curvefold.metrics` does) and the holonomy meet their
+   tolerances and the residual stops falling.
+
+With planar quads, flat vertices and (on rings) trivial holonomy the folded
+mesh is intrinsically flat, so laying it out face by face
+(:func:`compas_curvefold.unfold.lay_out_faces`) gives its isometric flat
+pattern without any relaxation.
+
+A design whose creases lie on a doubly curved surface cannot be folded
+exactly with its creases in place (Gauss-Bonnet): the constraints move the
+creases off their curves as little as the (local) optimum allows, and
+:attr:`ExactResult.crease_report` says which creases move most.
+"""
+
+import time
+from dataclasses import asdict
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+from compas_curvefold.curves import CreaseCurve
+from compas_curvefold.curves import CurveSet
+from compas_curvefold.errors import InputError
+from compas_curvefold.metrics import angle_defects
+from compas_curvefold.metrics import boundary_vertices
+from compas_curvefold.metrics import face_planarity
+from compas_curvefold.unfold import central_face
+from compas_curvefold.unfold import counter_clockwise
+from compas_curvefold.unfold import lay_out_faces
+
+_TINY = 1e-300
+
+
+@dataclass
+class ExactSettings:
+    """Tolerances, weights and limits of the exact solve.
+
+    Attributes
+    ----------
+    planarity_tol : float
+        Largest face planarity accepted (relative, as ``metrics.face_planarity``).
+    angle_tol : float
+        Largest angle defect accepted at an interior vertex, radians; also
+        the tolerance of the ring holonomy (turning in radians, closure
+        relative to the design diagonal).
+    optimise_tol : float
+        Largest scaled constraint residual of the iterates of the SQP phase.
+    objective_tol : float
+        The SQP phase stops when an accepted step lowers the objective by
+        less than this fraction.
+    step_tol : float
+        ... or moves no vertex farther than this fraction of the design diagonal.
+    crease : float
+        Weight of the vertices' distance to their design curves.
+    slide : float
+        Weight of the vertices' displacement along their curves.
+    fairness : float
+        Weight of the second differences of the displacement along the curves.
+    surface : float
+        Weight of the face centres' distance to the target surface (0: off).
+    pleat : float
+        Tilt of the strips, degrees, of a second, pleated start (0: only the
+        start as given); the solve keeps whichever start ends closer to the design.
+    convexity : float
+        Smallest sine of a corner angle accepted in a quad (keeps rulings
+        from crossing and quads from folding over).
+    damping : float
+        Initial Levenberg-Marquardt ``mu`` of the SQP phase.
+    regularisation : float
+        ``delta`` of the KKT system's constraint block and of the final
+        projection's ``A A^T`` (raised a thousandfold whenever a
+        factorisation is singular, as where constraints are dependent).
+    max_iterations : int
+        Safety limit on the steps of each phase; reaching it in the final
+        projection means the solve did not converge.
+    """
+
+    planarity_tol: float = 1e-10
+    angle_tol: float = 1e-10
+    optimise_tol: float = 1e-6
+    objective_tol: float = 1e-5
+    step_tol: float = 1e-9
+    crease: float = 1.0
+    slide: float = 0.1
+    fairness: float = 1e-2
+    surface: float = 0.0
+    pleat: float = 10.0
+    convexity: float = 0.05
+    damping: float = 1.0
+    regularisation: float = 1e-18
+    max_iterations: int = 300
+
+    def check(self):
+        """Raise InputError on settings no solve can use."""
+        positive = ("planarity_tol", "angle_tol", "optimise_tol", "objective_tol", "step_tol", "crease", "damping")
+        for name in positive:
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise InputError(f"{name} is {value}; give a finite value > 0")
+        for name in ("slide", "fairness", "surface", "regularisation"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise InputError(f"{name} is {value}; give a finite value >= 0")
+        if not 0.0 <= self.pleat < 60.0:
+            raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
+        if not 0.0 <= self.convexity < 1.0:
+            raise InputError(f"convexity is {self.convexity}; give a sine from 0 to 1")
+        if int(self.max_iterations) < 1:
+            raise InputError(f"max_iterations is {self.max_iterations}; give at least 1")
+
+    def as_dict(self):
+        """JSON-ready settings."""
+        return asdict(self)
+
+
+@dataclass
+class ExactResult:
+    """The developable folded mesh, its flat pattern and how the solve went.
+
+    Attributes
+    ----------
+    mesh : StripMesh
+        Same topology as the input, developable vertex positions (model units).
+    flat : (n, 2) float
+        The flat pattern laid out face by face, faces counter-clockwise.
+    history : dict of str -> list of float
+        Per accepted step: ``start`` (0 the start as given, 1 the pleated
+        start), ``iteration``, ``phase`` (0 projection, 1 SQP, 2 final
+        projection; the final projection follows the better start), ``constraint_max`` (largest scaled constraint),
+        ``planarity_max``, ``angle_defect_max``, ``holonomy_max``,
+        ``objective``, ``step`` (largest vertex move / diagonal), ``damping``
+        and ``seconds`` since the start.
+    iterations : int
+        Accepted steps of all phases.
+    converged : bool
+        Every tolerance was met.
+    seconds : float
+    crease_report : list of dict
+        Per design curve (mesh order): ``curve`` (index), ``name``,
+        ``deviation_max`` and ``deviation_rms`` (distance of its vertices to
+        the design curve / design diagonal), worst first.
+    """
+
+    mesh: object
+    flat: np.ndarray
+    history: dict
+    iterations: int
+    converged: bool
+    seconds: float
+    crease_report: list
+
+
+# --------------------------------------------------------------------------- geometry kernels
+
+
+def _corners(faces):
+    """Corner index arrays (4f,): the corner's vertex, the next and the previous vertex of its face."""
+    return faces.ravel(), np.roll(faces, -1, axis=1).ravel(), np.roll(faces, 1, axis=1).ravel()
+
+
+def _cross(a, b):
+    """Row-wise cross products of (m, 3) arrays."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
+def _dot(a, b):
+    return np.einsum("ij,ij->i", a, b)
+
+
+def corner_angles(x, vertex, nxt, prv):
+    """Corner angles (m,) and their gradients with respect to the corner, next and previous vertex, (m, 3) each.
+
+    The angle between ``a = x[nxt] - x[vertex]`` and ``b = x[prv] - x[vertex]``
+    is ``atan2(|a x b|, a . b)`` (as ``metrics.corner_angle_sums``); its
+    gradient is ``(a x n) / (|a|^2 |n|)`` in ``a`` and ``(n x b) / (|b|^2 |n|)``
+    in ``b`` with ``n = a x b``.
+    """
+    a, b = x[nxt] - x[vertex], x[prv] - x[vertex]
+    n = _cross(a, b)
+    sine = np.sqrt(_dot(n, n))
+    angle = np.arctan2(sine, _dot(a, b))
+    safe = np.maximum(sine, _TINY)
+    grad_a = _cross(a, n) / (_dot(a, a) * safe)[:, None]
+    grad_b = _cross(n, b) / (_dot(b, b) * safe)[:, None]
+    return angle, -(grad_a + grad_b), grad_a, grad_b
+
+
+def quad_volumes(x, faces):
+    """Tetrahedron volumes (x6) of the quads' corners (f,) and their gradients (f, 4, 3)."""
+    p = x[faces]
+    e1, e2, e3 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
+    g1, g2, g3 = _cross(e2, e3), _cross(e3, e1), _cross(e1, e2)
+    volume = _dot(e1, g1)
+    return volume, np.stack([-(g1 + g2 + g3), g1, g2, g3], axis=1)
+
+
+def corner_sines(x, faces):
+    """Sine of every corner angle of the quads (f, 4), signed by the normal of the quad's diagonals.
+
+    Negative at a reflex corner and at every corner of a quad that has turned
+    over; a convex quad, whose rulings do not cross, has all four positive.
+    """
+    p = x[faces]
+    normal = _cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    normal /= np.maximum(np.linalg.norm(normal, axis=1), _TINY)[:, None]
+    a, b = np.roll(p, -1, axis=1) - p, np.roll(p, 1, axis=1) - p
+    lengths = np.linalg.norm(a, axis=2) * np.linalg.norm(b, axis=2)
+    return np.einsum("fkj,fj->fk", np.cross(a, b), normal) / np.maximum(lengths, _TINY)
+
+
+def _vertex_columns(vertices):
+    """Columns (m, 3) of the coordinates of vertices (m,)."""
+    return 3 * np.asarray(vertices)[:, None] + np.arange(3)
+
+
+# --------------------------------------------------------------------------- constraints
+
+
+class Constraints:
+    """The equality constraints of exact developability on a strip mesh, with their analytic Jacobian.
+
+    Rows: one per quad (planarity), one per interior vertex (angle sum),
+    and on rings three more (the outer boundary's turning and closure).
+
+    Parameters
+    ----------
+    mesh : StripMesh
+    x0 : (n, 3) float
+        Scaled start positions: they fix every quad's scale.
+    """
+
+    def __init__(self, mesh, x0):
+        self.faces = np.asarray(mesh.faces)
+        self.n = len(x0)
+        self.vertex, self.nxt, self.prv = _corners(self.faces)
+        interior = ~boundary_vertices(self.faces, self.n)
+        self.interior = np.flatnonzero(interior)
+        self.row_of_vertex = np.full(self.n, -1)
+        self.row_of_vertex[self.interior] = len(self.faces) + np.arange(len(self.interior))
+        self.interior_corner = np.flatnonzero(interior[self.vertex])
+        p = x0[self.faces]
+        d1, d2 = p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]
+        self.face_scale = (
+            np.linalg.norm(_cross(d1, d2), axis=1) * 0.5 * (np.linalg.norm(d1, axis=1) + np.linalg.norm(d2, axis=1))
+        )
+        self.ring = mesh.rows[0] if mesh.closed else None
+        self.m = len(self.faces) + len(self.interior) + (3 if mesh.closed else 0)
+
+    def __call__(self, x, jacobian=True):
+        """Scaled residuals (m,) and, when asked, their Jacobian (m, 3n) csr."""
+        volume, grad_volume = quad_volumes(x, self.faces)
+        angle, *grads = corner_angles(x, self.vertex, self.nxt, self.prv)
+        sums = np.bincount(self.vertex, weights=angle, minlength=self.n)
+        parts = [volume / self.face_scale, sums[self.interior] - 2.0 * np.pi]
+        if self.ring is not None:
+            parts.append(self._holonomy(x, angle))
+        c = np.concatenate(parts)
+        if not jacobian:
+            return c
+        rows, cols, vals = [], [], []
+        f = len(self.faces)
+        rows.append(np.repeat(np.arange(f), 12))
+        cols.append(_vertex_columns(self.faces.ravel()).ravel())
+        vals.append((grad_volume / self.face_scale[:, None, None]).ravel())
+        k = self.interior_corner
+        for who, grad in zip((self.vertex, self.nxt, self.prv), grads):
+            rows.append(np.repeat(self.row_of_vertex[self.vertex[k]], 3))
+            cols.append(_vertex_columns(who[k]).ravel())
+            vals.append(grad[k].ravel())
+        if self.ring is not None:
+            for r, cc, v in self._holonomy_jacobian(x, angle, grads):
+                rows.append(r)
+                cols.append(cc)
+                vals.append(v)
+        A = sp.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(self.m, 3 * self.n)
+        )
+        return c, A
+
+    # -- holonomy of an annulus: develop the outer boundary through its corner angles
+
+    def _ring_corners(self):
+        """Corner indices (N, 2) at the outer ring's vertices (k), in ring order."""
+        ring = self.ring
+        at_ring = np.flatnonzero(np.isin(self.vertex, ring))
+        position = np.searchsorted(ring, self.vertex[at_ring])
+        order = np.argsort(position, kind="stable")
+        return at_ring[order].reshape(len(ring), -1)
+
+    def _boundary_walk(self, x, angle):
+        """Turning angles (N,), edge vectors (N, 3), lengths (N,) and headings (N,) of the developed outer ring."""
+        ring = self.ring
+        corners = self._ring_corners()
+        theta = angle[corners].sum(axis=1)
+        turn = np.pi - theta
+        edge = x[np.roll(ring, -1)] - x[ring]
+        length = np.linalg.norm(edge, axis=1)
+        heading = np.concatenate([[0.0], np.cumsum(turn[1:])])
+        return turn, edge, length, heading, corners
+
+    def _holonomy(self, x, angle):
+        turn, _, length, heading, _ = self._boundary_walk(x, angle)
+        closure_x = np.sum(length * np.cos(heading))
+        closure_y = np.sum(length * np.sin(heading))
+        return np.array([turn.sum() - 2.0 * np.pi, closure_x, closure_y])
+
+    def _holonomy_jacobian(self, x, angle, grads):
+        """(rows, cols, vals) blocks of the three holonomy rows.
+
+        d(turning) = -sum of d(theta_j) over the ring; d(closure) = sum_k u_k dL_k
+        - sum_{j >= 1} W_j d(theta_j) with W_j = sum_{k >= j} L_k u_perp_k.
+        """
+        _, edge, length, heading, corners = self._boundary_walk(x, angle)
+        ring, first = self.ring, self.m - 3
+        perp = np.column_stack([-np.sin(heading), np.cos(heading)]) * length[:, None]
+        tail = np.cumsum(perp[::-1], axis=0)[::-1]
+        tail[0] = 0.0
+        per_corner = np.repeat(-tail, corners.shape[1], axis=0)
+        flat_corners = corners.ravel()
+        weights = {first: -np.ones(len(flat_corners)), first + 1: per_corner[:, 0], first + 2: per_corner[:, 1]}
+        blocks = []
+        for row, weight in weights.items():
+            for who, grad in zip((self.vertex, self.nxt, self.prv), grads):
+                columns = _vertex_columns(who[flat_corners]).ravel()
+                blocks.append((np.full(len(columns), row), columns, (grad[flat_corners] * weight[:, None]).ravel()))
+        unit = edge / np.maximum(length, _TINY)[:, None]
+        along = np.column_stack([np.cos(heading), np.sin(heading)])
+        for j in (0, 1):
+            g = (unit * along[:, j : j + 1]).ravel()
+            row = np.full(len(g), first + 1 + j)
+            blocks.append((row, _vertex_columns(np.roll(ring, -1)).ravel(), g))
+            blocks.append((row, _vertex_columns(ring).ravel(), -g))
+        return blocks
+
+
+# --------------------------------------------------------------------------- objective
+
+
+def _curve_tangents(curve_set, s, curve_of):
+    """Unit tangents (m, 3) of the curves of a CurveSet at arc lengths s (m,)."""
+    tangents = np.empty((len(s), 3))
+    for index, curve in enumerate(curve_set.curves):
+        mine = curve_of == index
+        if not np.any(mine):
+            continue
+        segment = np.clip(np.searchsorted(curve.arclength, s[mine], side="right") - 1, 0, len(curve.points) - 2)
+        d = curve.points[segment + 1] - curve.points[segment]
+        tangents[mine] = d / np.maximum(np.linalg.norm(d, axis=1), _TINY)[:, None]
+    return tangents
+
+
+def _second_differences(mesh):
+    """(p, n) csr: second differences along every curve (cyclic on rings), interior points of open curves."""
+    rows = mesh.rows
+    if mesh.closed:
+        centre = rows
+        before, after = np.roll(rows, 1, axis=1), np.roll(rows, -1, axis=1)
+    else:
+        centre, before, after = rows[:, 1:-1], rows[:, :-2], rows[:, 2:]
+    centre, before, after = centre.ravel(), before.ravel(), after.ravel()
+    p = np.arange(len(centre))
+    data = np.concatenate([np.ones(len(p)), -2.0 * np.ones(len(p)), np.ones(len(p))])
+    return sp.csr_matrix(
+        (data, (np.tile(p, 3), np.concatenate([before, centre, after]))), shape=(len(p), len(mesh.vertices))
+    )
+
+
+class Objective:
+    """Closeness to the design curves, sliding, fairness and (optional) closeness to the target surface.
+
+    Parameters
+    ----------
+    mesh : StripMesh
+    curves : list of CreaseCurve
+        Scaled design curves in mesh order.
+    rest : (n, 3) float
+        Scaled untouched positions (fairness keeps the displacement from them smooth).
+    settings : ExactSettings
+    surface : target surface, optional
+    transform : callable, optional
+        Scaled (m, 3) positions -> model positions, for the surface.
+    """
+
+    def __init__(self, mesh, curves, rest, settings, surface=None, transform=None):
+        self.curves = CurveSet(curves)
+        self.curve_of = mesh.vertex_curve
+        self.n = len(rest)
+        self.pinned = np.zeros(self.n, dtype=bool)
+        self.pinned[mesh.end_vertices()] = True
+        self.rest = rest
+        self.weight = settings.crease
+        _, s = self.curves.closest(rest, self.curve_of)
+        tangent = _curve_tangents(self.curves, s, self.curve_of) * settings.slide
+        self.slide = sp.csr_matrix(
+            (tangent.ravel(), (np.repeat(np.arange(self.n), 3), np.arange(3 * self.n))), shape=(self.n, 3 * self.n)
+        )
+        self.slide_rest = self.slide @ rest.ravel()
+        laplace = _second_differences(mesh)
+        self.fair = sp.kron(laplace, sp.identity(3), format="csr") * settings.fairness
+        self.fair_rest = self.fair @ rest.ravel()
+        self.faces = np.asarray(mesh.faces)
+        self.surface = surface if settings.surface > 0 else None
+        self.surface_weight = settings.surface
+        self.transform = transform
+
+    def __call__(self, x, jacobian=True):
+        """Residuals (p,) and, when asked, their Jacobian (p, 3n) csr, re-linearised at ``x``."""
+        foot, s = self.curves.closest(x, self.curve_of)
+        t = _curve_tangents(self.curves, s, self.curve_of)
+        t[self.pinned] = 0.0
+        foot[self.pinned] = self.rest[self.pinned]
+        projector = np.eye(3)[None] - t[:, :, None] * t[:, None, :]
+        d = x - foot
+        r_curve = self.weight * np.einsum("nij,nj->ni", projector, d).ravel()
+        r_slide = self.slide @ x.ravel() - self.slide_rest
+        r_fair = self.fair @ x.ravel() - self.fair_rest
+        parts = [r_curve, r_slide, r_fair]
+        if self.surface is not None:
+            normal, offset = self._surface_planes(x)
+            centre = x[self.faces].mean(axis=1)
+            parts.append(self.surface_weight * (_dot(normal, centre) - offset))
+        r = np.concatenate(parts)
+        if not jacobian:
+            return r
+        blocks = [self._curve_jacobian(projector), self.slide, self.fair]
+        if self.surface is not None:
+            blocks.append(self._surface_jacobian(normal))
+        return r, sp.vstack(blocks, format="csr")
+
+    def _curve_jacobian(self, projector):
+        rows = np.repeat(np.arange(3 * self.n), 3)
+        cols = np.repeat(_vertex_columns(np.arange(self.n)), 3, axis=0).ravel()
+        return sp.csr_matrix((self.weight * projector.ravel(), (rows, cols)), shape=(3 * self.n, 3 * self.n))
+
+    def _surface_planes(self, x):
+        """Unit normals (f, 3) and offsets (f,) of the surface's tangent planes at the face centres' foot points."""
+        centre = self.transform(x[self.faces].mean(axis=1))
+        uv = self.surface.closest_uv(centre)
+        foot = self.surface.points(uv)
+        normal = self.surface.normals(uv)
+        scaled_foot = self.transform(foot, inverse=True)
+        return normal, _dot(normal, scaled_foot)
+
+    def _surface_jacobian(self, normal):
+        f = len(self.faces)
+        rows = np.repeat(np.arange(f), 12)
+        cols = _vertex_columns(self.faces.ravel()).ravel()
+        vals = np.repeat(self.surface_weight * 0.25 * normal[:, None, :], 4, axis=1).ravel()
+        return sp.csr_matrix((vals, (rows, cols)), shape=(f, 3 * self.n))
+
+
+# --------------------------------------------------------------------------- solve
+
+
+class _Scale:
+    """Model positions <-> scaled positions (centred, divided by the design diagonal)."""
+
+    def __init__(self, points):
+        self.centre = 0.5 * (points.max(axis=0) + points.min(axis=0))
+        self.diagonal = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+
+    def __call__(self, x, inverse=False):
+        if inverse:
+            return (np.asarray(x) - self.centre) / self.diagonal
+        return self.centre + self.diagonal * np.asarray(x)
+
+
+def _factor(matrix):
+    """Sparse LU of a structurally symmetric matrix (minimum degree on A^T + A, diagonal pivots)."""
+    return splu(matrix.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+
+
+def _regularised_solve(make, delta, rhs):
+    """Solve ``make(delta) y = rhs``, raising ``delta`` a thousandfold while the factorisation is singular."""
+    delta = max(delta, 1e-300)
+    while True:
+        try:
+            return _factor(make(delta)).solve(rhs)
+        except RuntimeError:
+            if delta > 1e-3:
+                raise
+            delta *= 1e3
+
+
+def kkt_step(J, r, A, c, mu, delta):
+    """The SQP step of min |r + J dx|^2 / 2 + mu |dx|^2 / 2 subject to A dx = -c.
+
+    Returns
+    -------
+    dx : (3n,) float
+    predicted : float
+        The model's change of the objective, ``g . dx + dx . J^T J dx / 2``.
+    """
+    n, m = J.shape[1], A.shape[0]
+    gradient = J.T @ r
+    H = J.T @ J + mu * sp.identity(n)
+
+    def make(d):
+        return sp.bmat([[H, A.T], [A, -d * sp.identity(m)]])
+
+    dx = _regularised_solve(make, delta, np.concatenate([-gradient, -c]))[:n]
+    Jdx = J @ dx
+    return dx, float(gradient @ dx + 0.5 * Jdx @ Jdx)
+
+
+def projection_step(A, c, damping):
+    """The minimum-norm Gauss-Newton step ``-A^T (A A^T + damping I)^-1 c`` onto the linearised constraints, (3n,)."""
+    AAt = A @ A.T
+    identity = sp.identity(A.shape[0])
+    return -(A.T @ _regularised_solve(lambda d: AAt + d * identity, damping, c))
+
+
+def pleated_start(mesh, x, tilt):
+    """Interior creases moved alternately along the mesh normals so every strip tilts by ``tilt`` degrees.
+
+    Parameters
+    ----------
+    mesh : StripMesh
+    x : (n, 3) float
+        Positions.
+    tilt : float
+        Degrees; crease i moves by (-1)^i * (w / 2) * tan(tilt), w its mean
+        distance to the neighbouring creases.
+
+    Returns
+    -------
+    (n, 3) float
+    """
+    rows = mesh.rows
+    normals = _vertex_normals(x, mesh.faces)
+    gap = np.linalg.norm(x[rows[1:]] - x[rows[:-1]], axis=2)
+    offset = np.zeros(rows.shape)
+    sign = (-1.0) ** np.arange(1, len(rows) - 1)[:, None]
+    offset[1:-1] = sign * 0.25 * (gap[1:] + gap[:-1]) * np.tan(np.radians(tilt))
+    return x + offset.ravel()[:, None] * normals
+
+
+def _vertex_normals(x, faces):
+    """Unit vertex normals (n, 3): sums of the quads' diagonal cross products."""
+    p = x[faces]
+    normal = _cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    total = np.zeros_like(x)
+    for corner in range(faces.shape[1]):
+        np.add.at(total, faces[:, corner], normal)
+    return total / np.maximum(np.linalg.norm(total, axis=1), _TINY)[:, None]
+
+
+class _Solver:
+    """The three phases of :func:`develop_exact` on scaled positions, with their history."""
+
+    KEYS = (
+        "start",
+        "iteration",
+        "phase",
+        "constraint_max",
+        "planarity_max",
+        "angle_defect_max",
+        "holonomy_max",
+        "objective",
+        "step",
+        "damping",
+        "seconds",
+    )
+
+    def __init__(self, faces, constraints, objective, settings, progress, clock):
+        self.faces = faces
+        self.constraints = constraints
+        self.objective = objective
+        self.settings = settings
+        self.progress = progress or (lambda i, total: None)
+        self.clock = clock
+        self.iterations = 0
+        self.start = 0
+        self.history = {key: [] for key in self.KEYS}
+
+    def figures(self, x, c):
+        """Planarity max, angle-defect max (metrics definitions) and holonomy residual max."""
+        planarity = float(face_planarity(x, self.faces).max())
+        defects = angle_defects(x, self.faces)
+        defect = float(np.nanmax(defects)) if np.any(~np.isnan(defects)) else 0.0
+        holonomy = float(np.abs(c[-3:]).max()) if self.constraints.ring is not None else 0.0
+        return planarity, defect, holonomy
+
+    def feasible(self, figures):
+        planarity, defect, holonomy = figures
+        return planarity <= self.settings.planarity_tol and max(defect, holonomy) <= self.settings.angle_tol
+
+    def record(self, phase, x, c, f, step, mu):
+        """Append one history row; returns the feasibility figures."""
+        figures = self.figures(x, c)
+        row = (self.start, self.iterations, phase, np.abs(c).max(initial=0.0), *figures, f, step, mu)
+        for key, value in zip(self.KEYS, row + (time.perf_counter() - self.clock,)):
+            self.history[key].append(float(value))
+        self.progress(self.iterations, 3 * int(self.settings.max_iterations))
+        return figures
+
+    def value(self, x):
+        r = self.objective(x, jacobian=False)
+        return 0.5 * float(r @ r)
+
+    def convex(self, x):
+        return bool(corner_sines(x, self.faces).min() > self.settings.convexity)
+
+    def project(self, x, tol, limit, phase=None):
+        """Levenberg-Marquardt on the constraints until max |c| <= tol (or ``limit`` tries).
+
+        Returns the positions and their largest scaled residual; records
+        every accepted step when ``phase`` is given.
+        """
+        c, A = self.constraints(x)
+        damping = 1e-12
+        tries = 0
+        while np.abs(c).max(initial=0.0) > tol and tries < limit:
+            tries += 1
+            dx = projection_step(A, c, damping).reshape(-1, 3)
+            trial = x + dx
+            c_trial = self.constraints(trial, jacobian=False)
+            if not np.linalg.norm(c_trial) < np.linalg.norm(c):
+                damping *= 10.0
+                continue
+            x, damping = trial, max(damping / 10.0, 1e-15)
+            c, A = self.constraints(x)
+            if phase is not None:
+                self.iterations += 1
+                self.record(phase, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), damping)
+        return x, float(np.abs(c).max(initial=0.0))
+
+    def optimise(self, x):
+        """SQP steps from a point that meets the constraints to ``optimise_tol``."""
+        s = self.settings
+        r, J = self.objective(x)
+        c, A = self.constraints(x)
+        f = 0.5 * float(r @ r)
+        mu = s.damping
+        for _ in range(int(s.max_iterations)):
+            dx, predicted = kkt_step(J, r, A, c, mu, s.regularisation)
+            trial, residual = self.project(x + dx.reshape(-1, 3), s.optimise_tol, 3)
+            f_trial = self.value(trial) if residual <= s.optimise_tol else np.inf
+            if not (f_trial < f and self.convex(trial)):
+                mu *= 4.0
+                if mu > 1e10:
+                    return x
+                continue
+            ratio = (f_trial - f) / predicted if predicted < 0 else 0.0
+            mu = mu / 5.0 if ratio > 0.75 else (mu * 2.0 if ratio < 0.25 else mu)
+            decrease = (f - f_trial) / max(f, _TINY)
+            step = float(np.linalg.norm(dx.reshape(-1, 3), axis=1).max())
+            x = trial
+            r, J = self.objective(x)
+            c, A = self.constraints(x)
+            f = 0.5 * float(r @ r)
+            self.iterations += 1
+            self.record(1, x, c, f, step, mu)
+            if decrease <= s.objective_tol or step <= s.step_tol:
+                return x
+        return x
+
+    def polish(self, x):
+        """Gauss-Newton on the constraints alone until the tolerances hold and the residual stops falling.
+
+        Going on to round-off once the tolerances hold costs a step or two
+        (the convergence is quadratic) and keeps the face-by-face layout's
+        edge-length drift at round-off too.
+        """
+        s = self.settings
+        c, A = self.constraints(x)
+        figures = self.figures(x, c)
+        for _ in range(int(s.max_iterations)):
+            dx = projection_step(A, c, s.regularisation).reshape(-1, 3)
+            trial = x + dx
+            c_trial, A_trial = self.constraints(trial)
+            falling = np.abs(c_trial).max() < 0.9 * np.abs(c).max()
+            if self.feasible(figures) and not falling:
+                break
+            x, c, A = trial, c_trial, A_trial
+            self.iterations += 1
+            figures = self.record(2, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), 0.0)
+        return x, self.feasible(figures)
+
+    def run(self, starts):
+        """Projection and SQP from every start, then the final projection of the best.
+
+        Returns the final scaled positions and whether every tolerance was met.
+        """
+        s = self.settings
+        best, best_value = None, np.inf
+        for index, x in enumerate(starts):
+            self.start = index
+            c = self.constraints(x, jacobian=False)
+            self.record(0, x, c, self.value(x), 0.0, 0.0)
+            x, residual = self.project(x, s.optimise_tol, int(s.max_iterations), phase=0)
+            if residual <= s.optimise_tol:
+                x = self.optimise(x)
+            value = self.value(x) if residual <= s.optimise_tol and self.convex(x) else np.inf
+            if best is None or value < best_value:
+                best, best_value = x, value
+        return self.polish(best)
+
+
+def develop_exact(mesh, curves, surface=None, settings=None, start=None, progress=None):
+    """Make a strip mesh exactly developable while keeping its creases near their design curves.
+
+    Parameters
+    ----------
+    mesh : StripMesh
+        The untouched strip mesh (``mesh.strip_mesh``).
+    curves : list of CreaseCurve
+        The ordered design curves the mesh was built on.
+    surface : target surface, optional
+        Needed when ``settings.surface > 0``.
+    settings : ExactSettings, optional
+    start : (n, 3) float, optional
+        Start positions (model units), e.g. the Kangaroo result; the untouched mesh by default.
+    progress : callable, optional
+        ``progress(i, total)`` after every accepted step.
+
+    Returns
+    -------
+    ExactResult
+    """
+    settings = settings or ExactSettings()
+    settings.check()
+    if settings.surface > 0 and surface is None:
+        raise InputError("the surface weight is set but no target surface was given; give a surface or weight 0")
+    clock = time.perf_counter()
+    scale = _Scale(np.concatenate([c.points for c in curves]))
+    rest = scale(mesh.vertices, inverse=True)
+    x = rest.copy() if start is None else scale(_checked_start(start, mesh), inverse=True)
+    starts = [x] + ([pleated_start(mesh, x, settings.pleat)] if settings.pleat > 0 else [])
+    scaled_curves = [CreaseCurve(scale(c.points, inverse=True), closed=c.closed, name=c.name) for c in curves]
+    constraints = Constraints(mesh, x)
+    objective = Objective(mesh, scaled_curves, rest, settings, surface, scale)
+    solver = _Solver(np.asarray(mesh.faces), constraints, objective, settings, progress, clock)
+    x, converged = solver.run(starts)
+    folded = scale(x)
+    flat = counter_clockwise(lay_out_faces(folded, mesh.faces, central_face(mesh)), mesh.faces)
+    return ExactResult(
+        mesh.with_vertices(folded),
+        flat,
+        solver.history,
+        solver.iterations,
+        bool(converged),
+        time.perf_counter() - clock,
+        crease_report(folded, mesh, curves, scale.diagonal),
+    )
+
+
+def _checked_start(start, mesh):
+    start = np.asarray(start, dtype=float)
+    if start.shape != mesh.vertices.shape or not np.all(np.isfinite(start)):
+        raise InputError(
+            f"start positions have shape {start.shape}; "
+            f"give finite positions shaped like the mesh's vertices {mesh.vertices.shape}"
+        )
+    return start
+
+
+# --------------------------------------------------------------------------- report
+
+
+def crease_report(folded, mesh, curves, diagonal):
+    """Per design curve: max and rms distance of its vertices to the curve / ``diagonal``, worst first.
+
+    Parameters
+    ----------
+    folded : (n, 3) float
+        Folded positions, model units.
+    mesh : StripMesh
+    curves : list of CreaseCurve
+        Design curves in mesh order.
+    diagonal : float
+        Bounding-box diagonal of the design curves, model units.
+
+    Returns
+    -------
+    list of dict
+        ``curve``, ``name``, ``deviation_max``, ``deviation_rms``.
+    """
+    curve_of = mesh.vertex_curve
+    foot, _ = CurveSet(curves).closest(folded, curve_of)
+    distance = np.linalg.norm(folded - foot, axis=1) / diagonal
+    per_max = np.zeros(len(curves))
+    np.maximum.at(per_max, curve_of, distance)
+    per_rms = np.sqrt(np.bincount(curve_of, weights=distance**2, minlength=len(curves)) / np.bincount(curve_of))
+    order = np.argsort(-per_max, kind="stable")
+    return [
+        {
+            "curve": int(i),
+            "name": curves[i].name,
+            "deviation_max": float(per_max[i]),
+            "deviation_rms": float(per_rms[i]),
+        }
+        for i in order
+    ]

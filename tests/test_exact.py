@@ -1,0 +1,275 @@
+"""Exact mode: analytic Jacobians, ring holonomy, developability, isometry and an independent refold.
+
+The cases are built-in surfaces with crease patterns flowed onto them: a
+cylinder (developable, so the creases can stay in place), a dome with rings
+(closed creases, K > 0) and a saddle-dome with arcs (both signs of K).
+"""
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from compas_curvefold import metrics
+from compas_curvefold import pattern
+from compas_curvefold import pipeline
+from compas_curvefold import surfaces
+from compas_curvefold.curves import CreaseCurve
+from compas_curvefold.curves import prepare_creases
+from compas_curvefold.errors import InputError
+from compas_curvefold.exact import Constraints
+from compas_curvefold.exact import ExactSettings
+from compas_curvefold.exact import Objective
+from compas_curvefold.exact import corner_sines
+from compas_curvefold.exact import develop_exact
+from compas_curvefold.io.fold import write_fold
+from compas_curvefold.mesh import strip_mesh
+from compas_curvefold.mesh import strip_topology
+from compas_curvefold.result import FoldResult
+from compas_curvefold.unfold import lay_out_faces
+
+CASES = {
+    "cylinder-waves": lambda: (surfaces.cylinder(1.0, 0.8), pattern.parallel_waves(count=4, amplitude=0.02)),
+    "bump-rings": lambda: (surfaces.bump(1.0, 0.08), pattern.concentric_rings(count=4, hole=0.4)),
+    "saddle-bump-arcs": lambda: (surfaces.saddle_bump(1.0, 0.06), pattern.concentric_arcs(count=4)),
+}
+
+
+def case_mesh(name, divisions):
+    surface, crease_pattern = CASES[name]()
+    curves = prepare_creases(pipeline.model_from_pattern(surface, crease_pattern).curves)
+    return strip_mesh(curves, divisions), curves, surface
+
+
+@pytest.fixture(scope="module")
+def solved():
+    """Exact results of every case at 8 divisions, solved once."""
+    out = {}
+    for name in CASES:
+        mesh, curves, surface = case_mesh(name, 8)
+        out[name] = (mesh, curves, develop_exact(mesh, curves, surface))
+    return out
+
+
+# --------------------------------------------------------------------------- Jacobians
+
+
+def finite_difference_jacobian(function, x, h=1e-7):
+    """Central differences of a residual function of (n, 3) positions, (m, 3n)."""
+    flat = x.ravel()
+    columns = []
+    for j in range(len(flat)):
+        step = np.zeros_like(flat)
+        step[j] = h
+        columns.append((function((flat + step).reshape(-1, 3)) - function((flat - step).reshape(-1, 3))) / (2 * h))
+    return np.column_stack(columns)
+
+
+@pytest.mark.parametrize("closed", [False, True])
+def test_constraint_jacobian_is_the_derivative_of_the_constraints(closed):
+    mesh, curves, _ = case_mesh("bump-rings" if closed else "saddle-bump-arcs", 5)
+    rng = np.random.default_rng(3)
+    x = mesh.vertices + rng.normal(scale=0.01, size=mesh.vertices.shape)
+    constraints = Constraints(mesh, x)
+    c, A = constraints(x)
+    assert A.shape == (len(c), x.size) and len(c) == constraints.m
+    expected = finite_difference_jacobian(lambda y: constraints(y, jacobian=False), x)
+    assert np.allclose(A.toarray(), expected, atol=1e-6 * np.abs(expected).max())
+
+
+def test_objective_jacobian_is_the_derivative_of_the_residuals():
+    mesh, curves, surface = case_mesh("saddle-bump-arcs", 5)
+    rng = np.random.default_rng(5)
+    x = mesh.vertices + rng.normal(scale=0.002, size=mesh.vertices.shape)
+    settings = ExactSettings(surface=0.5)
+    objective = Objective(mesh, curves, mesh.vertices, settings, surface, lambda p, inverse=False: p)
+    r, J = objective(x)
+    expected = finite_difference_jacobian(lambda y: objective(y, jacobian=False), x, h=1e-8)
+    assert np.allclose(J.toarray(), expected, atol=1e-4 * np.abs(expected).max())
+
+
+# --------------------------------------------------------------------------- ring holonomy
+
+
+def ring_band(radii, heights, count):
+    """A strip mesh of horizontal rings (outermost first) with vertex k at angle 2 pi k / count on every ring."""
+    faces, edges, edge_faces, kind, curve, npc = strip_topology(len(radii), count, closed=True)
+    t = 2 * np.pi * np.arange(count) / count
+    rings = [np.column_stack([r * np.cos(t), r * np.sin(t), np.full(count, z)]) for r, z in zip(radii, heights)]
+    mesh = strip_mesh([CreaseCurve(np.vstack([p, p[:1]]), closed=True) for p in rings], count)
+    return mesh.with_vertices(np.concatenate(rings))
+
+
+@pytest.mark.parametrize(
+    "heights, flat_closes",
+    [
+        ([0.0, 0.0, 0.0], True),  # a planar annulus: its own flat pattern
+        ([0.0, 0.3, 0.6], False),  # a cone band: developable, but it unrolls to a sector
+        ([0.0, 1.0, 2.0], False),  # with equal radii, a cylinder band: it unrolls to a strip
+    ],
+)
+def test_ring_holonomy_detects_bands_that_do_not_close_flat(heights, flat_closes):
+    radii = [1.0, 0.8, 0.6] if heights[1] < 1.0 else [1.0, 1.0, 1.0]
+    mesh = ring_band(radii, heights, 24)
+    x = mesh.vertices
+    assert metrics.face_planarity(x, mesh.faces).max() < 1e-12
+    assert np.nanmax(metrics.angle_defects(x, mesh.faces)) < 1e-12
+    holonomy = Constraints(mesh, x)(x, jacobian=False)[-3:]
+    drift = metrics.edge_length_drift(x, lay_out_faces(x, mesh.faces), mesh.edges).max()
+    if flat_closes:
+        assert np.abs(holonomy).max() < 1e-12 and drift < 1e-12
+    else:
+        assert np.abs(holonomy).max() > 1e-2 and drift > 1e-3
+
+
+# --------------------------------------------------------------------------- exact solves
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_folded_mesh_is_exactly_developable_and_lays_out_isometrically(solved, name):
+    mesh, curves, result = solved[name]
+    folded, flat = result.mesh.vertices, result.flat
+    assert result.converged
+    assert metrics.face_planarity(folded, mesh.faces).max() <= 1e-10
+    assert np.nanmax(metrics.angle_defects(folded, mesh.faces)) <= 1e-10
+    assert metrics.edge_length_drift(folded, flat, mesh.edges).max() <= 1e-12
+    assert metrics.flat_overlaps(flat, mesh.faces) == 0
+    assert metrics.clockwise_faces(flat, mesh.faces) == 0
+    assert corner_sines(np.column_stack([flat, np.zeros(len(flat))]), mesh.faces).min() > 0
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_history_records_every_phase_and_ends_on_the_tolerances(solved, name):
+    _, _, result = solved[name]
+    history = result.history
+    assert len(history["iteration"]) == result.iterations + 2  # one start row per start
+    assert set(history["phase"]) <= {0.0, 1.0, 2.0} and history["phase"][-1] == 2.0
+    assert set(history["start"]) == {0.0, 1.0}
+    assert history["planarity_max"][-1] <= 1e-10 and history["angle_defect_max"][-1] <= 1e-10
+    assert np.all(np.diff(history["seconds"]) >= 0)
+
+
+def test_developable_target_keeps_the_creases_in_place(solved):
+    _, _, result = solved["cylinder-waves"]
+    assert max(entry["deviation_max"] for entry in result.crease_report) <= 1e-3
+
+
+def test_crease_report_matches_the_harness(solved):
+    mesh, curves, result = solved["saddle-bump-arcs"]
+    report = result.crease_report
+    assert sorted(entry["curve"] for entry in report) == list(range(len(curves)))
+    assert [entry["deviation_max"] for entry in report] == sorted((e["deviation_max"] for e in report), reverse=True)
+    design = [c.points for c in curves]
+    diagonal = float(np.linalg.norm(np.ptp(np.concatenate(design), axis=0)))
+    worst, rms = metrics.crease_deviation(result.mesh.vertices, design, diagonal)
+    assert worst <= report[0]["deviation_max"] + 1e-12
+    assert all(0 <= e["deviation_rms"] <= e["deviation_max"] for e in report)
+    assert rms <= max(e["deviation_rms"] for e in report) + 1e-12
+
+
+def test_start_positions_are_used_and_checked():
+    mesh, curves, surface = case_mesh("cylinder-waves", 6)
+    result = develop_exact(mesh, curves, surface, ExactSettings(pleat=0.0), start=mesh.vertices)
+    assert result.converged
+    with pytest.raises(InputError, match="start positions"):
+        develop_exact(mesh, curves, surface, start=mesh.vertices[:-1])
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [{"planarity_tol": 0.0}, {"crease": -1.0}, {"fairness": float("nan")}, {"pleat": 75.0}, {"max_iterations": 0}],
+)
+def test_bad_settings_are_input_errors(changes):
+    settings = ExactSettings(**changes)
+    with pytest.raises(InputError):
+        settings.check()
+    assert ExactSettings().as_dict()["planarity_tol"] == 1e-10
+
+
+def test_surface_weight_needs_a_surface():
+    mesh, curves, _ = case_mesh("cylinder-waves", 4)
+    with pytest.raises(InputError, match="surface"):
+        develop_exact(mesh, curves, None, ExactSettings(surface=1.0))
+
+
+def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
+    surface, crease_pattern = CASES["cylinder-waves"]()
+    result = pipeline.fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=6, mode="exact")
+    report = result.report
+    assert report["mode"] == "exact" and report["converged"] is True
+    assert metrics.check_limits(report, "exact") == []
+    assert report["crease_deviation_max"] <= 1e-3
+    assert [entry["curve"] for entry in report["crease_report"]] != []
+
+
+# --------------------------------------------------------------------------- independent consumer
+
+REFOLD_SCRIPT = """
+import fs from "fs";
+import ear from "rabbit-ear";
+const fold = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
+fs.writeFileSync(process.argv[3], JSON.stringify(ear.graph.makeVerticesCoordsFolded(fold, [0])));
+"""
+
+
+@pytest.fixture(scope="module")
+def rabbit_ear(tmp_path_factory):
+    """A folder with rabbit-ear@0.9.32 installed and a refold script, or a skip."""
+    if shutil.which("node") is None or shutil.which("npm") is None:
+        pytest.skip("node and npm are needed to refold with Rabbit Ear")
+    folder = tmp_path_factory.mktemp("rabbit_ear_exact")
+    try:
+        subprocess.run(
+            ["npm", "install", "--prefix", str(folder), "--no-audit", "--no-fund", "rabbit-ear@0.9.32"],
+            check=True,
+            capture_output=True,
+            timeout=300,
+        )
+    except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
+        pytest.skip(f"npm could not install rabbit-ear@0.9.32: {error}")
+    (folder / "refold.mjs").write_text(REFOLD_SCRIPT)
+    return folder
+
+
+def kabsch_residual(moving, fixed):
+    """Max distance between point sets after the best proper rigid motion of ``moving`` onto ``fixed``."""
+    a, b = moving - moving.mean(axis=0), fixed - fixed.mean(axis=0)
+    u, _, vt = np.linalg.svd(a.T @ b)
+    d = np.sign(np.linalg.det(vt.T @ u.T))
+    rotation = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+    return float(np.linalg.norm(a @ rotation.T - b, axis=1).max())
+
+
+def fold_result(mesh, flat, curves):
+    """The FoldResult of a folded strip mesh and its flat pattern, fold angles measured on the mesh."""
+    angles = metrics.fold_angles(mesh.vertices, mesh.faces, mesh.edges, mesh.edge_faces)
+    return FoldResult(
+        folded=mesh.vertices,
+        flat=flat,
+        faces=mesh.faces,
+        edges=mesh.edges,
+        edge_kind=mesh.edge_kind,
+        fold_angle=angles,
+        assignment=metrics.assign_mountain_valley(angles, mesh.edge_kind),
+        edge_curve=mesh.edge_curve,
+        design_curves=[c.points for c in curves],
+        closed=mesh.closed,
+        report={"mode": "exact"},
+    )
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_rabbit_ear_refolds_the_exact_pattern_onto_the_folded_mesh(rabbit_ear, solved, tmp_path, name):
+    _, curves, solution = solved[name]
+    result = fold_result(solution.mesh, solution.flat, curves)
+    path = tmp_path / "pattern.fold"
+    write_fold(path, result)
+    target = tmp_path / "refolded.json"
+    subprocess.run(
+        ["node", "refold.mjs", str(path), str(target)], cwd=rabbit_ear, check=True, capture_output=True, timeout=120
+    )
+    refolded = np.asarray(json.loads(target.read_text()), dtype=float)
+    assert refolded.shape == result.folded.shape
+    assert kabsch_residual(refolded, result.folded) <= 1e-9 * result.diagonal
