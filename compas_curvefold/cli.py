@@ -50,6 +50,34 @@ def _whole_number(least, example):
     return convert
 
 
+def _scale(text):
+    """An argparse type: a model scale as "1:20" or a number (0.05)."""
+    try:
+        if ":" in text:
+            model, real = (float(v) for v in text.split(":"))
+            value = model / real
+        else:
+            value = float(text)
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a scale; give e.g. 1:20 or 0.05") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive scale; give e.g. 1:20")
+    return value
+
+
+def _sheet(text):
+    """An argparse type: a sheet size "600x400" in millimetres."""
+    try:
+        width, height = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a sheet size; give width x height in mm, e.g. 600x400"
+        ) from None
+    if not (width > 0 and height > 0):
+        raise argparse.ArgumentTypeError(f"sheet {text!r} has no area; give e.g. 600x400")
+    return width, height
+
+
 def _build_parser():
     parser = _Parser(prog="curvefold", description="Curved-crease folding on freeform surfaces.")
     parser.add_argument("--version", action="version", version=f"compas_curvefold {__version__}")
@@ -62,6 +90,10 @@ def _build_parser():
         )
         p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
         p.add_argument("--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations")
+        p.add_argument("--scale", type=_scale, default=1.0, help="model scale of the drawings, e.g. 1:20 (default 1:1)")
+        p.add_argument(
+            "--sheet", type=_sheet, default=None, help="split the pattern onto sheets of WxH mm, e.g. 600x400"
+        )
         p.add_argument("--quiet", action="store_true", help="print only the final table")
 
     demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
@@ -112,7 +144,9 @@ def _solve_and_write(model, args, say):
     from compas_curvefold.develop import DevelopSettings
     from compas_curvefold.metrics import check_limits
     from compas_curvefold.pipeline import check_output_dir
+    from compas_curvefold.pipeline import default_writers
     from compas_curvefold.pipeline import fold
+    from compas_curvefold.pipeline import sheet_writers
     from compas_curvefold.pipeline import write_outputs
 
     out = args.out or os.path.join(os.getcwd(), f"curvefold-{model.name}")
@@ -121,7 +155,12 @@ def _solve_and_write(model, args, say):
     say(f"{len(model.curves)} creases, {args.divisions} divisions, mode {args.mode}")
     clock = time.perf_counter()
     result = fold(model, divisions=args.divisions, mode=args.mode, develop_settings=settings, progress=_progress(say))
-    written = write_outputs(result, out)
+    result.report["scale"] = args.scale
+    writers = default_writers()
+    if args.sheet is not None:
+        writers.update(sheet_writers(result, args.sheet, args.scale))
+        say(f"split onto {result.report['sheets']['sheets']} sheet(s) of {args.sheet[0]:g} x {args.sheet[1]:g} mm")
+    written = write_outputs(result, out, writers)
     say(f"done in {time.perf_counter() - clock:.1f} s; wrote {len(written)} files to {out}")
     print_table(result.report)
     failures = check_limits(result.report, result.report["mode"])

@@ -220,7 +220,7 @@ def write_outputs(result, out_dir, writers=None):
     result : FoldResult
     out_dir : str
     writers : dict of str -> callable, optional
-        File name -> ``writer(path, result)``; by default every output.
+        File (or folder) name -> ``writer(path, result)``; by default every output.
 
     Returns
     -------
@@ -238,6 +238,8 @@ def write_outputs(result, out_dir, writers=None):
         written = []
         for name in writers:
             target = os.path.join(out_dir, name)
+            if os.path.isdir(target):
+                shutil.rmtree(target)
             os.replace(os.path.join(staging, name), target)
             written.append(target)
         return written
@@ -310,3 +312,30 @@ def default_writers():
         "preview.png": _write_preview,
         "report.html": _write_html,
     }
+
+
+def sheet_writers(result, sheet_size_mm, scale=1.0):
+    """Writers for the pattern split onto sheets, and the split's summary in ``result.report["sheets"]``.
+
+    The split is planned here, before anything is written, so a pattern that
+    cannot be split onto such sheets fails as bad input with nothing written.
+
+    Returns
+    -------
+    dict of str -> callable
+        ``"sheets"``: a folder with one SVG per sheet and ``sheets.dxf`` (a layer set per sheet).
+    """
+    from compas_curvefold.sheets import sheets_summary
+    from compas_curvefold.sheets import split_into_sheets
+    from compas_curvefold.sheets import write_sheets_dxf
+    from compas_curvefold.sheets import write_sheets_svg
+
+    pieces = split_into_sheets(result, sheet_size_mm=sheet_size_mm, scale=scale)
+    result.report["sheets"] = sheets_summary(pieces)
+
+    def write(path, _result):
+        os.makedirs(path)
+        write_sheets_svg(path, pieces)
+        write_sheets_dxf(os.path.join(path, "sheets.dxf"), pieces)
+
+    return {"sheets": write}

@@ -199,3 +199,30 @@ def test_case_models_from_files_match_the_analytic_ones(case_file):
     assert len(a.curves) == len(b.curves)
     for ca, cb in zip(a.curves, b.curves):
         assert ca.length == pytest.approx(cb.length, rel=1e-6)
+
+
+def test_sheets_split_the_pattern_and_say_so_in_the_report(tmp_path):
+    out = tmp_path / "sheets"
+    assert main(["demo", "--out", str(out), *FAST, "--scale", "1:4", "--sheet", "297x210"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["scale"] == 0.25
+    assert report["sheets"]["sheets"] >= 2
+    svgs = sorted(p.name for p in (out / "sheets").glob("sheet_*.svg"))
+    assert len(svgs) == report["sheets"]["sheets"]
+    assert (out / "sheets" / "sheets.dxf").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "extra, words",
+    [
+        (["--sheet", "100x50"], "needs a sheet of at least"),
+        (["--scale", "1:0"], "not a scale"),
+        (["--sheet", "A4"], "mm"),
+    ],
+)
+def test_sheet_and_scale_problems_are_bad_input_with_nothing_written(extra, words, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["demo", "--out", str(out), *FAST, *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and words in err and err.count("\n") == 1
+    assert not out.exists()
