@@ -178,6 +178,10 @@ def _check_net(control_points: np.ndarray, weights: np.ndarray, what: str) -> No
 # --------------------------------------------------------------------------
 
 
+MAX_LENGTH_SPANS = 4096
+"""Most spans :meth:`NurbsCurve.length` refines at once."""
+
+
 class NurbsCurve:
     """Vectorised evaluation of a NURBS curve from its control points, weights and knots.
 
@@ -307,6 +311,9 @@ class NurbsCurve:
             halves = self._speed_integral(a, mid) + self._speed_integral(mid, b)
             estimate = total + halves.sum()
             done = np.abs(whole - halves) <= 1e-14 * max(estimate, np.finfo(float).tiny)
+            # spans around a cusp (|C'| not smooth) never settle: stop splitting them after MAX_LENGTH_SPANS
+            if np.count_nonzero(~done) * 2 > MAX_LENGTH_SPANS:
+                return float(estimate)
             total += halves[done].sum()
             a, b = np.concatenate([a[~done], mid[~done]]), np.concatenate([mid[~done], b[~done]])
             if a.size == 0:

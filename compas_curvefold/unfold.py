@@ -59,7 +59,7 @@ class UnfoldSettings:
     length: float = 10.0
     hinge: float = 1.0
     on_curve: float = 0.01
-    outward: float = 0.01
+    outward: float = 0.1
     threshold: float = 1e-15
     max_iterations: int = 20000
     damping: float = 0.9

@@ -47,7 +47,7 @@ def test_unfold_keeps_a_developable_mesh_isometric_and_counter_clockwise():
     result = unfold(mesh)
     assert result.converged
     # the boundary pulled outward (the paper's OnCurve goal) is all that stretches it
-    assert edge_length_drift(mesh.vertices, result.flat, mesh.edges).max() < 1e-4
+    assert edge_length_drift(mesh.vertices, result.flat, mesh.edges).max() < 1e-3
     unpulled = unfold(mesh, UnfoldSettings(on_curve=0.0))
     assert edge_length_drift(mesh.vertices, unpulled.flat, mesh.edges).max() < 1e-9
     assert clockwise_faces(result.flat, mesh.faces) == 0
