@@ -46,15 +46,13 @@ from compas_curvefold.io.rhino import _reverse_u
 from compas_curvefold.mesh import StripMesh
 from compas_curvefold.mesh import strip_mesh
 from compas_curvefold.mesh import strip_topology
-from compas_curvefold.metrics import assign_mountain_valley
-from compas_curvefold.metrics import fold_angles
 from compas_curvefold.metrics import measure
 from compas_curvefold.metrics import untouched_baseline
 from compas_curvefold.nurbs import NurbsCurve
 from compas_curvefold.nurbs import NurbsCurveData
 from compas_curvefold.nurbs import NurbsSurfaceData
 from compas_curvefold.pattern import CreasePattern
-from compas_curvefold.result import FoldResult
+from compas_curvefold.pipeline import fold_result
 from compas_curvefold.surfaces import NurbsTargetSurface
 from compas_curvefold.unfold import central_face
 from compas_curvefold.unfold import counter_clockwise
@@ -503,27 +501,6 @@ def strip_from_compas(mesh):
     vertices, faces = mesh.to_vertices_and_faces()
     shape = tuple(attributes[key] for key in _STRIP_KEYS)
     return strip_from_arrays(vertices, faces, shape), dict(attributes)
-
-
-def fold_result(strip, flat, design_curves=(), units="Meters"):
-    """A :class:`~compas_curvefold.result.FoldResult` from a folded strip mesh and its flat pattern (n, 2).
-
-    Fold angles and mountain/valley assignments are measured on the folded mesh.
-    """
-    angles = fold_angles(strip.vertices, strip.faces, strip.edges, strip.edge_faces)
-    return FoldResult(
-        folded=strip.vertices,
-        flat=np.asarray(flat, dtype=float)[:, :2].copy(),
-        faces=strip.faces,
-        edges=strip.edges,
-        edge_kind=strip.edge_kind,
-        fold_angle=angles,
-        assignment=assign_mountain_valley(angles, strip.edge_kind),
-        edge_curve=strip.edge_curve,
-        design_curves=[np.asarray(c, dtype=float) for c in design_curves],
-        closed=strip.closed,
-        units=units,
-    )
 
 
 # --------------------------------------------------------------------------- stages on exchange objects

@@ -83,20 +83,33 @@ def model_from_3dm(path, surface_layer="surface", crease_layer="creases"):
     return Model(curves, NurbsTargetSurface(data.surface), data.units, stem, list(data.found))
 
 
-def _fold_result(mesh, flat, design_curves):
-    """Fold angles and M/V of the folded strip mesh, packed with its flat pattern."""
+def fold_result(mesh, flat, design_curves=(), units="Meters"):
+    """A FoldResult from a folded strip mesh and its flat pattern (n, 2).
+
+    Fold angles (FOLD convention) and mountain/valley assignments are
+    measured on the folded mesh.
+
+    Parameters
+    ----------
+    mesh : StripMesh
+        The folded mesh.
+    flat : (n, 2) float
+    design_curves : sequence of CreaseCurve or (k, 3) float
+    units : str
+    """
     angles = fold_angles(mesh.vertices, mesh.faces, mesh.edges, mesh.edge_faces)
     return FoldResult(
         folded=mesh.vertices,
-        flat=flat,
+        flat=np.asarray(flat, dtype=float)[:, :2].copy(),
         faces=mesh.faces,
         edges=mesh.edges,
         edge_kind=mesh.edge_kind,
         fold_angle=angles,
         assignment=assign_mountain_valley(angles, mesh.edge_kind),
         edge_curve=mesh.edge_curve,
-        design_curves=[c.points for c in design_curves],
+        design_curves=[np.asarray(getattr(c, "points", c), dtype=float) for c in design_curves],
         closed=mesh.closed,
+        units=units,
     )
 
 
@@ -177,8 +190,7 @@ def fold(
     else:
         stages = _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell)
     folded, flat, figures, settings, history = stages
-    result = _fold_result(folded, flat, curves)
-    result.units = model.units
+    result = fold_result(folded, flat, curves, model.units)
     result.surface = model.surface
     report = measure(result, baseline=(untouched.vertices, untouched.faces))
     report.update(
