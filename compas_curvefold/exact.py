@@ -15,8 +15,11 @@ diagonal):
   vertices slide along their curves; the ends of open curves keep their
   point), a weak pull back along the curve (sliding stays where it helps),
   a small fairness term (second differences of the displacement along every
-  curve) and optionally the normal distance of the face centres to the
-  target surface.
+  curve), a one-sided bound keeping every interior crease folded by at least
+  ``fold_min`` in the sense (mountain or valley) of the pleated start (a
+  crease that stops folding is a singular point of the constraints, where
+  the projections slow down from quadratic to linear) and optionally the
+  normal distance of the face centres to the target surface.
 
 The solve has three phases, each stopped by a tolerance:
 
@@ -24,7 +27,9 @@ The solve has three phases, each stopped by a tolerance:
    pleated copy of it (interior creases moved alternately off the sheet by
    ``pleat`` degrees of strip tilt, which picks a mountain/valley pattern):
    Levenberg-Marquardt on ``c`` with minimum-norm steps
-   ``dx = -A^T (A A^T + lambda I)^-1 c``.  Phase 2 runs from both; the
+   ``dx = -A^T (A A^T + lambda I)^-1 c`` (solved as the augmented system
+   ``[[I, A^T], [A, -lambda I]]``, which keeps them accurate where
+   constraints are nearly dependent).  Phase 2 runs from both; the
    better one goes on to phase 3.
 2. **SQP** with Gauss-Newton Hessians: each step solves the sparse KKT
    system ``[[J^T J + mu I, A^T], [A, -delta I]]`` (analytic ``A = dc/dx`` and
@@ -34,10 +39,10 @@ The solve has three phases, each stopped by a tolerance:
    the constraints hold to ``optimise_tol``; ``mu`` follows the ratio of actual to
    predicted decrease.  It stops when the objective's relative decrease or
    the step falls below its tolerance.
-3. **Final projection**: Gauss-Newton on ``c`` alone with minimum-norm steps,
-   converging quadratically, until planarity and angle defects (measured as
-   :mod:`compas_curvefold.metrics` does) and the holonomy meet their
-   tolerances and the residual stops falling.
+3. **Final projection**: Gauss-Newton on ``c`` alone with minimum-norm steps
+   (damped only when a step does not lower the residual), until planarity
+   and angle defects (measured as :mod:`compas_curvefold.metrics` does) and
+   the holonomy meet their tolerances and the residual stops falling.
 
 With planar quads, flat vertices and (on rings) trivial holonomy the folded
 mesh is intrinsically flat, so laying it out face by face
@@ -69,6 +74,10 @@ from compas_curvefold.unfold import counter_clockwise
 from compas_curvefold.unfold import lay_out_faces
 
 _TINY = 1e-300
+# Smallest damping of the final projection's A A^T: its steps are Gauss-Newton to round-off.
+_POLISH_DAMPING = 1e-18
+# The final projection goes on while its residual falls, down to this.
+_ROUND_OFF = 1e-15
 
 
 @dataclass
@@ -98,6 +107,14 @@ class ExactSettings:
         Weight of the second differences of the displacement along the curves.
     surface : float
         Weight of the face centres' distance to the target surface (0: off).
+    fold : float
+        Weight of the fold-angle bound: a crease folding by less than
+        ``fold_min`` in its sense (mountain or valley, taken from the pleated
+        start) is pushed to fold further (0: off).
+    fold_min : float
+        Smallest fold angle of a crease, degrees.  Keeping every crease
+        folded keeps the constraints regular (a crease that stops folding
+        is a singular point of planarity and angle sums together).
     pleat : float
         Tilt of the strips, degrees, of a second, pleated start (0: only the
         start as given); the solve keeps whichever start ends closer to the design.
@@ -107,9 +124,10 @@ class ExactSettings:
     damping : float
         Initial Levenberg-Marquardt ``mu`` of the SQP phase.
     regularisation : float
-        ``delta`` of the KKT system's constraint block and of the final
-        projection's ``A A^T`` (raised a thousandfold whenever a
-        factorisation is singular, as where constraints are dependent).
+        ``delta`` of the KKT system's constraint block (raised a thousandfold
+        whenever a factorisation is singular).  Too small a value lets
+        dependent constraints (a crease that stops folding) blow the
+        multipliers up and round-off spoil the step.
     max_iterations : int
         Safety limit on the steps of each phase; reaching it in the final
         projection means the solve did not converge.
@@ -124,10 +142,12 @@ class ExactSettings:
     slide: float = 0.1
     fairness: float = 1e-2
     surface: float = 0.0
+    fold: float = 1.0
+    fold_min: float = 3.0
     pleat: float = 10.0
     convexity: float = 0.05
     damping: float = 1.0
-    regularisation: float = 1e-18
+    regularisation: float = 1e-12
     max_iterations: int = 300
 
     def check(self):
@@ -137,10 +157,12 @@ class ExactSettings:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise InputError(f"{name} is {value}; give a finite value > 0")
-        for name in ("slide", "fairness", "surface", "regularisation"):
+        for name in ("slide", "fairness", "surface", "fold", "regularisation"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0):
                 raise InputError(f"{name} is {value}; give a finite value >= 0")
+        if not 0.0 <= self.fold_min < 90.0:
+            raise InputError(f"fold_min is {self.fold_min} degrees; give an angle from 0 to 90 degrees")
         if not 0.0 <= self.pleat < 60.0:
             raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
         if not 0.0 <= self.convexity < 1.0:
@@ -253,6 +275,61 @@ def corner_sines(x, faces):
     a, b = np.roll(p, -1, axis=1) - p, np.roll(p, 1, axis=1) - p
     lengths = np.linalg.norm(a, axis=2) * np.linalg.norm(b, axis=2)
     return np.einsum("fkj,fj->fk", np.cross(a, b), normal) / np.maximum(lengths, _TINY)
+
+
+def dihedral_angles(x, a, b, c, d):
+    """Signed dihedral angles (m,) at edges a -> b between triangles (a, b, c) and (b, a, d), with gradients.
+
+    The angle is the turn, about ``b - a``, from the normal ``n1 = e x (c - a)``
+    to ``n2 = (d - a) x e`` (``e = b - a``): zero when the four points are
+    coplanar with c and d on opposite sides of the edge.  Its gradients are
+    ``-|e| n1 / |n1|^2`` in c, ``-|e| n2 / |n2|^2`` in d and, in a and b, the
+    combinations of those two fixed by the feet of c and d on the edge.
+
+    Returns
+    -------
+    angle : (m,) float
+        Radians in (-pi, pi].
+    gradients : tuple of four (m, 3) float
+        With respect to a, b, c and d.
+    """
+    e = x[b] - x[a]
+    n1, n2 = _cross(e, x[c] - x[a]), _cross(x[d] - x[a], e)
+    length2 = _dot(e, e)
+    length = np.sqrt(length2)
+    angle = np.arctan2(_dot(_cross(n1, n2), e) / np.maximum(length, _TINY), _dot(n1, n2))
+    grad_c = -(length / np.maximum(_dot(n1, n1), _TINY))[:, None] * n1
+    grad_d = -(length / np.maximum(_dot(n2, n2), _TINY))[:, None] * n2
+    foot_c = _dot(x[c] - x[a], e) / np.maximum(length2, _TINY)
+    foot_d = _dot(x[d] - x[a], e) / np.maximum(length2, _TINY)
+    grad_b = -(foot_c[:, None] * grad_c + foot_d[:, None] * grad_d)
+    grad_a = -(grad_c + grad_d + grad_b)
+    return angle, (grad_a, grad_b, grad_c, grad_d)
+
+
+def _hinge_edges(mesh):
+    """Indices of the interior crease edges (between two faces)."""
+    return np.flatnonzero((np.asarray(mesh.edge_kind) == "crease") & (np.asarray(mesh.edge_faces)[:, 1] >= 0))
+
+
+def crease_hinges(mesh):
+    """The interior crease edges as hinges (4, h) int: edge ends a, b and the wing vertices c, d.
+
+    ``c`` follows ``b`` in the face on which the edge runs a -> b, ``d``
+    follows ``a`` in the other face.
+    """
+    faces = np.asarray(mesh.faces)
+    inner = _hinge_edges(mesh)
+    a, b = np.asarray(mesh.edges)[inner].T.copy()
+    left, right = np.asarray(mesh.edge_faces)[inner].T.copy()
+    forward = np.any((faces[left] == a[:, None]) & (np.roll(faces[left], -1, axis=1) == b[:, None]), axis=1)
+    left[~forward], right[~forward] = right[~forward], left[~forward]
+
+    def after(face, vertex):
+        position = np.argmax(faces[face] == vertex[:, None], axis=1)
+        return faces[face, (position + 1) % faces.shape[1]]
+
+    return np.stack([a, b, after(left, b), after(right, a)])
 
 
 def _vertex_columns(vertices):
@@ -413,7 +490,7 @@ def _second_differences(mesh):
 
 
 class Objective:
-    """Closeness to the design curves, sliding, fairness and (optional) closeness to the target surface.
+    """Closeness to the design curves, sliding, fairness, the fold-angle bound and (optional) the target surface.
 
     Parameters
     ----------
@@ -426,9 +503,12 @@ class Objective:
     surface : target surface, optional
     transform : callable, optional
         Scaled (m, 3) positions -> model positions, for the surface.
+    fold_signs : (h,) float, optional
+        The sense (+1 or -1, as :func:`dihedral_angles`) in which every hinge
+        of :func:`crease_hinges` folds; without it there is no fold-angle bound.
     """
 
-    def __init__(self, mesh, curves, rest, settings, surface=None, transform=None):
+    def __init__(self, mesh, curves, rest, settings, surface=None, transform=None, fold_signs=None):
         self.curves = CurveSet(curves)
         self.curve_of = mesh.vertex_curve
         self.n = len(rest)
@@ -449,6 +529,10 @@ class Objective:
         self.surface = surface if settings.surface > 0 else None
         self.surface_weight = settings.surface
         self.transform = transform
+        self.hinges = crease_hinges(mesh) if fold_signs is not None and settings.fold > 0 else None
+        self.fold_signs = None if self.hinges is None else np.asarray(fold_signs, dtype=float)
+        self.fold_weight = settings.fold
+        self.fold_min = np.radians(settings.fold_min)
 
     def __call__(self, x, jacobian=True):
         """Residuals (p,) and, when asked, their Jacobian (p, 3n) csr, re-linearised at ``x``."""
@@ -466,13 +550,28 @@ class Objective:
             normal, offset = self._surface_planes(x)
             centre = x[self.faces].mean(axis=1)
             parts.append(self.surface_weight * (_dot(normal, centre) - offset))
+        if self.hinges is not None:
+            angle, grads = dihedral_angles(x, *self.hinges)
+            shortfall = np.minimum(self.fold_signs * angle - self.fold_min, 0.0)
+            parts.append(self.fold_weight * shortfall)
         r = np.concatenate(parts)
         if not jacobian:
             return r
         blocks = [self._curve_jacobian(projector), self.slide, self.fair]
         if self.surface is not None:
             blocks.append(self._surface_jacobian(normal))
+        if self.hinges is not None:
+            blocks.append(self._fold_jacobian(grads, shortfall < 0))
         return r, sp.vstack(blocks, format="csr")
+
+    def _fold_jacobian(self, grads, active):
+        """(h, 3n) csr of the fold-angle bound: the hinges' angle gradients where the bound is active."""
+        h = self.hinges.shape[1]
+        scale = self.fold_weight * self.fold_signs * active
+        cols = np.concatenate([_vertex_columns(who) for who in self.hinges], axis=1)
+        vals = np.concatenate([grad * scale[:, None] for grad in grads], axis=1)
+        rows = np.repeat(np.arange(h), cols.shape[1])
+        return sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(h, 3 * self.n))
 
     def _curve_jacobian(self, projector):
         rows = np.repeat(np.arange(3 * self.n), 3)
@@ -551,10 +650,18 @@ def kkt_step(J, r, A, c, mu, delta):
 
 
 def projection_step(A, c, damping):
-    """The minimum-norm Gauss-Newton step ``-A^T (A A^T + damping I)^-1 c`` onto the linearised constraints, (3n,)."""
-    AAt = A @ A.T
-    identity = sp.identity(A.shape[0])
-    return -(A.T @ _regularised_solve(lambda d: AAt + d * identity, damping, c))
+    """The minimum-norm Gauss-Newton step ``-A^T (A A^T + damping I)^-1 c`` onto the linearised constraints, (3n,).
+
+    Solved as the augmented system ``[[I, A^T], [A, -damping I]]`` rather than
+    through ``A A^T``, whose condition number is the square of ``A``'s: near
+    dependent constraints keep the step accurate to round-off.
+    """
+    m, n = A.shape
+
+    def make(d):
+        return sp.bmat([[sp.identity(n), A.T], [A, -d * sp.identity(m)]])
+
+    return _regularised_solve(make, damping, np.concatenate([np.zeros(n), -c]))[:n]
 
 
 def pleated_start(mesh, x, tilt):
@@ -681,7 +788,7 @@ class _Solver:
         mu = s.damping
         for _ in range(int(s.max_iterations)):
             dx, predicted = kkt_step(J, r, A, c, mu, s.regularisation)
-            trial, residual = self.project(x + dx.reshape(-1, 3), s.optimise_tol, 3)
+            trial, residual = self.project(x + dx.reshape(-1, 3), s.optimise_tol, 8)
             f_trial = self.value(trial) if residual <= s.optimise_tol else np.inf
             if not (f_trial < f and self.convex(trial)):
                 mu *= 4.0
@@ -707,21 +814,29 @@ class _Solver:
 
         Going on to round-off once the tolerances hold costs a step or two
         (the convergence is quadratic) and keeps the face-by-face layout's
-        edge-length drift at round-off too.
+        edge-length drift at round-off too.  A step that does not lower the
+        residual is retried with a hundredfold damping (Levenberg-Marquardt).
         """
         s = self.settings
         c, A = self.constraints(x)
         figures = self.figures(x, c)
+        damping = _POLISH_DAMPING
         for _ in range(int(s.max_iterations)):
-            dx = projection_step(A, c, s.regularisation).reshape(-1, 3)
+            dx = projection_step(A, c, damping).reshape(-1, 3)
             trial = x + dx
             c_trial, A_trial = self.constraints(trial)
-            falling = np.abs(c_trial).max() < 0.9 * np.abs(c).max()
-            if self.feasible(figures) and not falling:
+            falling = np.linalg.norm(c_trial) < np.linalg.norm(c)
+            if self.feasible(figures) and (np.abs(c).max() <= _ROUND_OFF or not falling):
                 break
+            if not falling:
+                damping = max(100.0 * damping, 1e-12)
+                if damping > 1.0:
+                    break
+                continue
+            damping = max(damping / 100.0, _POLISH_DAMPING)
             x, c, A = trial, c_trial, A_trial
             self.iterations += 1
-            figures = self.record(2, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), 0.0)
+            figures = self.record(2, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), damping)
         return x, self.feasible(figures)
 
     def run(self, starts):
@@ -730,17 +845,18 @@ class _Solver:
         Returns the final scaled positions and whether every tolerance was met.
         """
         s = self.settings
-        best, best_value = None, np.inf
+        best, best_value = None, (np.inf, np.inf)
         for index, x in enumerate(starts):
             self.start = index
             c = self.constraints(x, jacobian=False)
             self.record(0, x, c, self.value(x), 0.0, 0.0)
-            x, residual = self.project(x, s.optimise_tol, int(s.max_iterations), phase=0)
+            x, residual = self.project(x, 1e-4 * s.optimise_tol, int(s.max_iterations), phase=0)
             if residual <= s.optimise_tol:
                 x = self.optimise(x)
             value = self.value(x) if residual <= s.optimise_tol and self.convex(x) else np.inf
-            if best is None or value < best_value:
-                best, best_value = x, value
+            key = (value, residual)
+            if best is None or key < best_value:
+                best, best_value = x, key
         return self.polish(best)
 
 
@@ -776,7 +892,8 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
     starts = [x] + ([pleated_start(mesh, x, settings.pleat)] if settings.pleat > 0 else [])
     scaled_curves = [CreaseCurve(scale(c.points, inverse=True), closed=c.closed, name=c.name) for c in curves]
     constraints = Constraints(mesh, x)
-    objective = Objective(mesh, scaled_curves, rest, settings, surface, scale)
+    signs = fold_senses(mesh, starts[-1])
+    objective = Objective(mesh, scaled_curves, rest, settings, surface, scale, signs)
     solver = _Solver(np.asarray(mesh.faces), constraints, objective, settings, progress, clock)
     x, converged = solver.run(starts)
     folded = scale(x)
@@ -790,6 +907,15 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         time.perf_counter() - clock,
         crease_report(folded, mesh, curves, scale.diagonal),
     )
+
+
+def fold_senses(mesh, x):
+    """The sense (+1 or -1) of every hinge of :func:`crease_hinges`: the sign of its crease's mean dihedral at x."""
+    hinges = crease_hinges(mesh)
+    angle, _ = dihedral_angles(x, *hinges)
+    curve = np.asarray(mesh.edge_curve)[_hinge_edges(mesh)]
+    mean = np.bincount(curve, weights=angle, minlength=mesh.n_curves)
+    return np.where(mean[curve] < 0, -1.0, 1.0)
 
 
 def _checked_start(start, mesh):

@@ -12,6 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from compas_curvefold import cases
 from compas_curvefold import metrics
 from compas_curvefold import pattern
 from compas_curvefold import pipeline
@@ -23,7 +24,11 @@ from compas_curvefold.exact import Constraints
 from compas_curvefold.exact import ExactSettings
 from compas_curvefold.exact import Objective
 from compas_curvefold.exact import corner_sines
+from compas_curvefold.exact import crease_hinges
 from compas_curvefold.exact import develop_exact
+from compas_curvefold.exact import dihedral_angles
+from compas_curvefold.exact import fold_senses
+from compas_curvefold.exact import pleated_start
 from compas_curvefold.io.fold import write_fold
 from compas_curvefold.mesh import strip_mesh
 from compas_curvefold.mesh import strip_topology
@@ -83,11 +88,48 @@ def test_objective_jacobian_is_the_derivative_of_the_residuals():
     mesh, curves, surface = case_mesh("saddle-bump-arcs", 5)
     rng = np.random.default_rng(5)
     x = mesh.vertices + rng.normal(scale=0.002, size=mesh.vertices.shape)
-    settings = ExactSettings(surface=0.5)
-    objective = Objective(mesh, curves, mesh.vertices, settings, surface, lambda p, inverse=False: p)
+    settings = ExactSettings(surface=0.5, fold_min=10.0)
+    senses = fold_senses(mesh, pleated_start(mesh, mesh.vertices, 10.0))
+    objective = Objective(mesh, curves, mesh.vertices, settings, surface, lambda p, inverse=False: p, senses)
     r, J = objective(x)
     expected = finite_difference_jacobian(lambda y: objective(y, jacobian=False), x, h=1e-8)
     assert np.allclose(J.toarray(), expected, atol=1e-4 * np.abs(expected).max())
+
+
+def test_dihedral_gradients_are_the_derivatives_of_the_angles():
+    mesh, _, _ = case_mesh("saddle-bump-arcs", 5)
+    x = pleated_start(mesh, mesh.vertices, 12.0)
+    hinges = crease_hinges(mesh)
+    angle, grads = dihedral_angles(x, *hinges)
+    for k in range(4):
+        for axis in range(3):
+            # a vertex may serve several hinges: difference each hinge on its own
+            for h in range(hinges.shape[1]):
+                plus, minus = x.copy(), x.copy()
+                plus[hinges[k, h], axis] += 1e-7
+                minus[hinges[k, h], axis] -= 1e-7
+                one = hinges[:, h : h + 1]
+                fd = (dihedral_angles(plus, *one)[0] - dihedral_angles(minus, *one)[0])[0] / 2e-7
+                assert abs(fd - grads[k][h, axis]) <= 1e-5 * (1.0 + abs(fd))
+    assert np.all(np.abs(angle) > 0)
+
+
+def test_dihedral_angles_are_the_fold_angles_on_planar_quads(solved):
+    mesh, _, result = solved["saddle-bump-arcs"]
+    x = result.mesh.vertices
+    angle, _ = dihedral_angles(x, *crease_hinges(mesh))
+    inner = (mesh.edge_kind == "crease") & (mesh.edge_faces[:, 1] >= 0)
+    measured = metrics.fold_angles(x, mesh.faces, mesh.edges, mesh.edge_faces)[inner]
+    assert np.allclose(-np.degrees(angle), measured, atol=1e-6)
+
+
+def test_fold_senses_alternate_with_the_pleat():
+    mesh, _, _ = case_mesh("saddle-bump-arcs", 6)
+    senses = fold_senses(mesh, pleated_start(mesh, mesh.vertices, 10.0))
+    curve = mesh.edge_curve[(mesh.edge_kind == "crease") & (mesh.edge_faces[:, 1] >= 0)]
+    per_curve = [senses[curve == i][0] for i in np.unique(curve)]
+    assert all(np.all(senses[curve == i] == s) for i, s in zip(np.unique(curve), per_curve))
+    assert all(a == -b for a, b in zip(per_curve[:-1], per_curve[1:]))
 
 
 # --------------------------------------------------------------------------- ring holonomy
@@ -151,6 +193,16 @@ def test_history_records_every_phase_and_ends_on_the_tolerances(solved, name):
     assert np.all(np.diff(history["seconds"]) >= 0)
 
 
+def test_fold_bound_keeps_the_creases_folding():
+    mesh, curves, surface = case_mesh("saddle-bump-arcs", 8)
+    settings = ExactSettings(fold=1.0)
+    result = develop_exact(mesh, curves, surface, settings)
+    assert result.converged
+    angle, _ = dihedral_angles(result.mesh.vertices, *crease_hinges(mesh))
+    assert np.degrees(np.abs(angle)).min() >= 0.9 * settings.fold_min
+    assert metrics.edge_length_drift(result.mesh.vertices, result.flat, mesh.edges).max() <= 1e-12
+
+
 def test_developable_target_keeps_the_creases_in_place(solved):
     _, _, result = solved["cylinder-waves"]
     assert max(entry["deviation_max"] for entry in result.crease_report) <= 1e-3
@@ -179,7 +231,15 @@ def test_start_positions_are_used_and_checked():
 
 @pytest.mark.parametrize(
     "changes",
-    [{"planarity_tol": 0.0}, {"crease": -1.0}, {"fairness": float("nan")}, {"pleat": 75.0}, {"max_iterations": 0}],
+    [
+        {"planarity_tol": 0.0},
+        {"crease": -1.0},
+        {"fairness": float("nan")},
+        {"fold": -1.0},
+        {"fold_min": 95.0},
+        {"pleat": 75.0},
+        {"max_iterations": 0},
+    ],
 )
 def test_bad_settings_are_input_errors(changes):
     settings = ExactSettings(**changes)
@@ -192,6 +252,19 @@ def test_surface_weight_needs_a_surface():
     mesh, curves, _ = case_mesh("cylinder-waves", 4)
     with pytest.raises(InputError, match="surface"):
         develop_exact(mesh, curves, None, ExactSettings(surface=1.0))
+
+
+@pytest.mark.parametrize(
+    "name, fold, rms, worst",
+    [("cylinder-waves", 0.0, 1e-3, 1e-3), ("bump-rings", 0.0, 0.01, 0.03), ("saddle-bump-arcs", 1.0, 0.01, 0.03)],
+)
+def test_built_in_cases_meet_the_exact_limits(name, fold, rms, worst):
+    settings = ExactSettings(fold=fold)
+    result = pipeline.fold(cases.case_model(name), divisions=16, mode="exact", exact_settings=settings)
+    report = result.report
+    assert report["converged"] is True
+    assert metrics.check_limits(report, "exact") == []
+    assert report["crease_deviation_rms"] <= rms and report["crease_deviation_max"] <= worst
 
 
 def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
