@@ -15,6 +15,9 @@ Run ``python benchmarks/bench_exact.py`` (``--help`` for sizes).  It prints
   closeness residuals) and ShapeOp (``compas_shapeop``: planarity and
   closeness only; skipped when it does not import), with ratios against the
   baseline measured in the same run;
+* the exact pipeline on the built-in cases (``pipeline.fold(..., mode="exact")``):
+  developability, drift, overlaps, crease deviation, iterations, seconds and
+  the limits of ``metrics.check_limits(report, "exact")`` it misses;
 
 and writes ``bench_exact.png`` (residual versus time) next to the script.
 """
@@ -29,6 +32,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import least_squares
 
+from compas_curvefold import cases
+from compas_curvefold import metrics
 from compas_curvefold import pattern
 from compas_curvefold import pipeline
 from compas_curvefold import surfaces
@@ -173,6 +178,33 @@ def timed_solve(label, count, divisions):
     )
 
 
+CASE_TABLE = (
+    ("hypar-waves", 32),
+    ("hypar-waves", 16),
+    ("saddle-waves", 16),
+    ("cylinder-waves", 16),
+    ("bump-rings", 16),
+    ("saddle-bump-arcs", 16),
+    ("hypar-rings", 16),
+)
+
+
+def case_table():
+    """The exact pipeline on the built-in cases: the developability and fidelity figures, and the limits missed."""
+    header = ("case", "div", "planarity", "angle defect", "drift", "overlaps", "crease rms / max", "iterations")
+    print("\n| " + " | ".join(header + ("seconds", "limits")) + " |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for name, divisions in CASE_TABLE:
+        report = pipeline.fold(cases.case_model(name), divisions=divisions, mode="exact").report
+        missed = [failure.split()[0] for failure in metrics.check_limits(report, "exact")]
+        print(
+            f"| {name} | {divisions} | {report['planarity_max']:.1e} | {report['angle_defect_max']:.1e} "
+            f"| {report['edge_length_drift_max']:.1e} | {report['flat_overlaps']} "
+            f"| {100 * report['crease_deviation_rms']:.2f} % / {100 * report['crease_deviation_max']:.2f} % "
+            f"| {report['iterations']} | {report['exact_seconds']:.2f} | {', '.join(missed) or 'pass'} |"
+        )
+
+
 def comparison(count, divisions):
     mesh, curves, surface = hypar_waves(count, divisions)
     traces = {
@@ -226,9 +258,12 @@ def main():
     parser.add_argument("--large-curves", type=int, default=26, help="creases of the large case")
     parser.add_argument("--large-divisions", type=int, default=4000, help="divisions of the large case")
     parser.add_argument("--skip-large", action="store_true", help="leave out the large case")
+    parser.add_argument("--skip-cases", action="store_true", help="leave out the table of built-in cases")
     args = parser.parse_args()
     timed_solve("reference size", 7, 32)
     comparison(7, 32)
+    if not args.skip_cases:
+        case_table()
     if not args.skip_large:
         timed_solve("large", args.large_curves, args.large_divisions)
 

@@ -6,10 +6,12 @@ diagonal):
 
 * **equality constraints** ``c(x) = 0``: every quad planar (the tetrahedron
   volume of its corners over a fixed size of the quad: the signed distance
-  between its diagonals, relative), the corner angles around every interior
-  vertex summing to 2 pi, and for closed (ring) creases the holonomy of the
-  annulus: the outer boundary, developed through its corner angles, turns by
-  exactly 2 pi and closes (two translation equations);
+  between its diagonals, relative; the size is fixed again where the final
+  projection starts, so that there this row bounds ``metrics.face_planarity``
+  from above), the corner angles around every interior vertex summing to
+  2 pi, and for closed (ring) creases the holonomy of the annulus: the
+  outer boundary, developed through its corner angles, turns by exactly
+  2 pi and closes (two translation equations);
 * **objective** ``1/2 |r(x)|^2``: every vertex's distance to the tangent line
   of its design curve at its foot point (re-linearised every iteration, so
   vertices slide along their curves; the ends of open curves keep their
@@ -18,8 +20,11 @@ diagonal):
   curve), a one-sided bound keeping every interior crease folded by at least
   ``fold_min`` in the sense (mountain or valley) of the pleated start (a
   crease that stops folding is a singular point of the constraints, where
-  the projections slow down from quadratic to linear) and optionally the
-  normal distance of the face centres to the target surface.
+  the projections slow down from quadratic to linear), a one-sided bound
+  keeping every crease edge at least ``spacing_min`` of its untouched
+  length (vertices sliding together collapse quads into triangles, another
+  singular point) and optionally the normal distance of the face centres
+  to the target surface.
 
 The solve has three phases, each stopped by a tolerance:
 
@@ -34,20 +39,22 @@ The solve has three phases, each stopped by a tolerance:
 2. **SQP** with Gauss-Newton Hessians: each step solves the sparse KKT
    system ``[[J^T J + mu I, A^T], [A, -delta I]]`` (analytic ``A = dc/dx`` and
    ``J = dr/dx`` assembled without loops over faces; one sparse LU), is
-   brought back onto the constraints by projection steps and accepted when
-   the objective falls, every quad stays convex (rulings do not cross) and
-   the constraints hold to ``optimise_tol``; ``mu`` follows the ratio of actual to
-   predicted decrease.  It stops when the objective's relative decrease or
+   brought back onto the constraints by second-order corrections (the same
+   LU, right-hand side ``[0, -c]``) or, where they stall, projection steps,
+   and accepted when the objective falls, every quad stays convex (rulings
+   do not cross) and the constraints hold to ``optimise_tol``; ``mu``
+   follows the ratio of actual to predicted decrease.  It stops when the objective's relative decrease or
    the step falls below its tolerance.
-3. **Final projection**: Gauss-Newton on ``c`` alone with minimum-norm steps
-   (damped only when a step does not lower the residual), until planarity
+3. **Final projection**: the quads' scales fixed afresh, Gauss-Newton on
+   ``c`` alone with minimum-norm steps (damped only when a step does not
+   lower the residual), until planarity
    and angle defects (measured as :mod:`compas_curvefold.metrics` does) and
    the holonomy meet their tolerances and the residual stops falling.
 
 With planar quads, flat vertices and (on rings) trivial holonomy the folded
 mesh is intrinsically flat, so laying it out face by face
-(:func:`compas_curvefold.unfold.lay_out_faces`) gives its isometric flat
-pattern without any relaxation.
+(:func:`compas_curvefold.unfold.lay_out_faces`, from :func:`layout_face`)
+gives its isometric flat pattern without any relaxation.
 
 A design whose creases lie on a doubly curved surface cannot be folded
 exactly with its creases in place (Gauss-Bonnet): the constraints move the
@@ -78,6 +85,8 @@ _TINY = 1e-300
 _POLISH_DAMPING = 1e-18
 # The final projection goes on while its residual falls, down to this.
 _ROUND_OFF = 1e-15
+# Second-order corrections of an SQP step (with its own factorisation) before projection steps take over.
+_CORRECTIONS = 4
 
 
 @dataclass
@@ -115,6 +124,13 @@ class ExactSettings:
         Smallest fold angle of a crease, degrees.  Keeping every crease
         folded keeps the constraints regular (a crease that stops folding
         is a singular point of planarity and angle sums together).
+    spacing : float
+        Weight of the spacing bound: an edge along a crease shorter than
+        ``spacing_min`` of its length in the untouched mesh is pushed to
+        lengthen (0: off).  Vertices bunching up where they slide collapse
+        quads into triangles, whose planarity is degenerate.
+    spacing_min : float
+        Smallest length of a crease edge, as a fraction of its untouched length.
     pleat : float
         Tilt of the strips, degrees, of a second, pleated start (0: only the
         start as given); the solve keeps whichever start ends closer to the design.
@@ -136,7 +152,7 @@ class ExactSettings:
     planarity_tol: float = 1e-10
     angle_tol: float = 1e-10
     optimise_tol: float = 1e-6
-    objective_tol: float = 1e-5
+    objective_tol: float = 1e-3
     step_tol: float = 1e-9
     crease: float = 1.0
     slide: float = 0.1
@@ -144,6 +160,8 @@ class ExactSettings:
     surface: float = 0.0
     fold: float = 1.0
     fold_min: float = 3.0
+    spacing: float = 1.0
+    spacing_min: float = 0.25
     pleat: float = 10.0
     convexity: float = 0.05
     damping: float = 1.0
@@ -157,12 +175,14 @@ class ExactSettings:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0):
                 raise InputError(f"{name} is {value}; give a finite value > 0")
-        for name in ("slide", "fairness", "surface", "fold", "regularisation"):
+        for name in ("slide", "fairness", "surface", "fold", "spacing", "regularisation"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0):
                 raise InputError(f"{name} is {value}; give a finite value >= 0")
         if not 0.0 <= self.fold_min < 90.0:
             raise InputError(f"fold_min is {self.fold_min} degrees; give an angle from 0 to 90 degrees")
+        if not 0.0 <= self.spacing_min < 1.0:
+            raise InputError(f"spacing_min is {self.spacing_min}; give a fraction from 0 to 1")
         if not 0.0 <= self.pleat < 60.0:
             raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
         if not 0.0 <= self.convexity < 1.0:
@@ -350,7 +370,7 @@ class Constraints:
     ----------
     mesh : StripMesh
     x0 : (n, 3) float
-        Scaled start positions: they fix every quad's scale.
+        Scaled start positions: they fix every quad's scale (see :meth:`rescale`).
     """
 
     def __init__(self, mesh, x0):
@@ -362,13 +382,26 @@ class Constraints:
         self.row_of_vertex = np.full(self.n, -1)
         self.row_of_vertex[self.interior] = len(self.faces) + np.arange(len(self.interior))
         self.interior_corner = np.flatnonzero(interior[self.vertex])
-        p = x0[self.faces]
+        self.rescale(x0)
+        self.ring = mesh.rows[0] if mesh.closed else None
+        self.m = len(self.faces) + len(self.interior) + (3 if mesh.closed else 0)
+
+    def rescale(self, x):
+        """Fix every quad's scale ``|d1 x d2| (|d1| + |d2|) / 2`` (diagonals ``d1``, ``d2``) at positions x.
+
+        The planarity rows are the tetrahedron volumes (x6) over these
+        scales: at x itself, the signed distance between the quad's
+        diagonals over its mean diagonal, of which
+        ``metrics.face_planarity`` is between a half and the whole on convex
+        quads.  Away from x a quad that shrinks or thins shrinks its row
+        with it; rescaling before the final projection keeps the row and
+        the metric in step.
+        """
+        p = x[self.faces]
         d1, d2 = p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]
         self.face_scale = (
             np.linalg.norm(_cross(d1, d2), axis=1) * 0.5 * (np.linalg.norm(d1, axis=1) + np.linalg.norm(d2, axis=1))
         )
-        self.ring = mesh.rows[0] if mesh.closed else None
-        self.m = len(self.faces) + len(self.interior) + (3 if mesh.closed else 0)
 
     def __call__(self, x, jacobian=True):
         """Scaled residuals (m,) and, when asked, their Jacobian (m, 3n) csr."""
@@ -533,6 +566,10 @@ class Objective:
         self.fold_signs = None if self.hinges is None else np.asarray(fold_signs, dtype=float)
         self.fold_weight = settings.fold
         self.fold_min = np.radians(settings.fold_min)
+        self.spacing_weight = settings.spacing
+        self.spacing_min = settings.spacing_min
+        self.spaced, _ = mesh.curve_edges()
+        self.spaced_rest = np.linalg.norm(rest[self.spaced[:, 1]] - rest[self.spaced[:, 0]], axis=1)
 
     def __call__(self, x, jacobian=True):
         """Residuals (p,) and, when asked, their Jacobian (p, 3n) csr, re-linearised at ``x``."""
@@ -554,6 +591,11 @@ class Objective:
             angle, grads = dihedral_angles(x, *self.hinges)
             shortfall = np.minimum(self.fold_signs * angle - self.fold_min, 0.0)
             parts.append(self.fold_weight * shortfall)
+        if self.spacing_weight > 0:
+            edge = x[self.spaced[:, 1]] - x[self.spaced[:, 0]]
+            length = np.sqrt(_dot(edge, edge))
+            short = np.minimum(length / self.spaced_rest - self.spacing_min, 0.0)
+            parts.append(self.spacing_weight * short)
         r = np.concatenate(parts)
         if not jacobian:
             return r
@@ -562,6 +604,8 @@ class Objective:
             blocks.append(self._surface_jacobian(normal))
         if self.hinges is not None:
             blocks.append(self._fold_jacobian(grads, shortfall < 0))
+        if self.spacing_weight > 0:
+            blocks.append(self._spacing_jacobian(edge, length, short < 0))
         return r, sp.vstack(blocks, format="csr")
 
     def _fold_jacobian(self, grads, active):
@@ -572,6 +616,16 @@ class Objective:
         vals = np.concatenate([grad * scale[:, None] for grad in grads], axis=1)
         rows = np.repeat(np.arange(h), cols.shape[1])
         return sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(h, 3 * self.n))
+
+    def _spacing_jacobian(self, edge, length, active):
+        """(e_c, 3n) csr of the spacing bound: the crease edges' relative length gradients where it is active."""
+        e = len(self.spaced)
+        scale = self.spacing_weight * active / (self.spaced_rest * np.maximum(length, _TINY))
+        grad = edge * scale[:, None]
+        cols = np.concatenate([_vertex_columns(self.spaced[:, 0]), _vertex_columns(self.spaced[:, 1])], axis=1)
+        vals = np.concatenate([-grad, grad], axis=1)
+        rows = np.repeat(np.arange(e), 6)
+        return sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(e, 3 * self.n))
 
     def _curve_jacobian(self, projector):
         rows = np.repeat(np.arange(3 * self.n), 3)
@@ -613,19 +667,40 @@ class _Scale:
 
 def _factor(matrix):
     """Sparse LU of a structurally symmetric matrix (minimum degree on A^T + A, diagonal pivots)."""
-    return splu(matrix.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    return splu(matrix, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
 
 
-def _regularised_solve(make, delta, rhs):
-    """Solve ``make(delta) y = rhs``, raising ``delta`` a thousandfold while the factorisation is singular."""
+def saddle_matrix(H, A, delta):
+    """The csc matrix ``[[H, A^T], [A, -delta I]]`` of (n, n) ``H`` and (m, n) ``A``, assembled in one pass."""
+    H, A = H.tocoo(), A.tocoo()
+    n, m = H.shape[0], A.shape[0]
+    diagonal = np.arange(n, n + m)
+    rows = np.concatenate([H.row, A.col, A.row + n, diagonal])
+    cols = np.concatenate([H.col, A.row + n, A.col, diagonal])
+    vals = np.concatenate([H.data, A.data, A.data, np.full(m, -delta)])
+    return sp.csc_matrix((vals, (rows, cols)), shape=(n + m, n + m))
+
+
+def factor_saddle(H, A, delta):
+    """LU of :func:`saddle_matrix`, raising ``delta`` a thousandfold while the factorisation is singular.
+
+    Returns
+    -------
+    callable
+        ``solve(top, bottom)``: the (n,) upper part of the solution for the
+        right-hand side ``[top, bottom]``.
+    """
+    n = H.shape[0]
     delta = max(delta, 1e-300)
     while True:
         try:
-            return _factor(make(delta)).solve(rhs)
+            lu = _factor(saddle_matrix(H, A, delta))
+            break
         except RuntimeError:
             if delta > 1e-3:
                 raise
             delta *= 1e3
+    return lambda top, bottom: lu.solve(np.concatenate([top, bottom]))[:n]
 
 
 def kkt_step(J, r, A, c, mu, delta):
@@ -636,17 +711,19 @@ def kkt_step(J, r, A, c, mu, delta):
     dx : (3n,) float
     predicted : float
         The model's change of the objective, ``g . dx + dx . J^T J dx / 2``.
+    correct : callable
+        ``correct(c_new)``: the step (3n,) of least ``dx . (J^T J + mu I) dx``
+        with ``A dx = -c_new``, from the same factorisation (a second-order
+        correction back onto the constraints).
     """
-    n, m = J.shape[1], A.shape[0]
+    n = J.shape[1]
     gradient = J.T @ r
-    H = J.T @ J + mu * sp.identity(n)
-
-    def make(d):
-        return sp.bmat([[H, A.T], [A, -d * sp.identity(m)]])
-
-    dx = _regularised_solve(make, delta, np.concatenate([-gradient, -c]))[:n]
+    H = (J.T @ J + mu * sp.identity(n)).tocoo()
+    solve = factor_saddle(H, A, delta)
+    dx = solve(-gradient, -c)
     Jdx = J @ dx
-    return dx, float(gradient @ dx + 0.5 * Jdx @ Jdx)
+    zeros = np.zeros(n)
+    return dx, float(gradient @ dx + 0.5 * Jdx @ Jdx), lambda c_new: solve(zeros, -c_new)
 
 
 def projection_step(A, c, damping):
@@ -656,12 +733,8 @@ def projection_step(A, c, damping):
     through ``A A^T``, whose condition number is the square of ``A``'s: near
     dependent constraints keep the step accurate to round-off.
     """
-    m, n = A.shape
-
-    def make(d):
-        return sp.bmat([[sp.identity(n), A.T], [A, -d * sp.identity(m)]])
-
-    return _regularised_solve(make, damping, np.concatenate([np.zeros(n), -c]))[:n]
+    n = A.shape[1]
+    return factor_saddle(sp.identity(n), A, damping)(np.zeros(n), -c)
 
 
 def pleated_start(mesh, x, tilt):
@@ -779,6 +852,27 @@ class _Solver:
                 self.record(phase, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), damping)
         return x, float(np.abs(c).max(initial=0.0))
 
+    def corrected(self, x, correct, bound):
+        """x brought back onto the constraints: second-order corrections, then projection steps if need be.
+
+        Returns the positions and their largest scaled residual (infinite,
+        without projection steps, when the corrections stall at an objective
+        of ``bound`` or more: the step would be rejected anyway).
+        """
+        tol = self.settings.optimise_tol
+        c = self.constraints(x, jacobian=False)
+        for _ in range(_CORRECTIONS):
+            if np.abs(c).max(initial=0.0) <= tol:
+                return x, float(np.abs(c).max(initial=0.0))
+            trial = x + correct(c).reshape(-1, 3)
+            c_trial = self.constraints(trial, jacobian=False)
+            if not np.linalg.norm(c_trial) < 0.5 * np.linalg.norm(c):
+                break
+            x, c = trial, c_trial
+        if self.value(x) >= bound:
+            return x, np.inf
+        return self.project(x, tol, 8)
+
     def optimise(self, x):
         """SQP steps from a point that meets the constraints to ``optimise_tol``."""
         s = self.settings
@@ -787,8 +881,8 @@ class _Solver:
         f = 0.5 * float(r @ r)
         mu = s.damping
         for _ in range(int(s.max_iterations)):
-            dx, predicted = kkt_step(J, r, A, c, mu, s.regularisation)
-            trial, residual = self.project(x + dx.reshape(-1, 3), s.optimise_tol, 8)
+            dx, predicted, correct = kkt_step(J, r, A, c, mu, s.regularisation)
+            trial, residual = self.corrected(x + dx.reshape(-1, 3), correct, f)
             f_trial = self.value(trial) if residual <= s.optimise_tol else np.inf
             if not (f_trial < f and self.convex(trial)):
                 mu *= 4.0
@@ -818,6 +912,7 @@ class _Solver:
         residual is retried with a hundredfold damping (Levenberg-Marquardt).
         """
         s = self.settings
+        self.constraints.rescale(x)
         c, A = self.constraints(x)
         figures = self.figures(x, c)
         damping = _POLISH_DAMPING
@@ -845,18 +940,19 @@ class _Solver:
         Returns the final scaled positions and whether every tolerance was met.
         """
         s = self.settings
-        best, best_value = None, (np.inf, np.inf)
+        best, best_value, best_start = None, (np.inf, np.inf), 0
         for index, x in enumerate(starts):
             self.start = index
             c = self.constraints(x, jacobian=False)
             self.record(0, x, c, self.value(x), 0.0, 0.0)
-            x, residual = self.project(x, 1e-4 * s.optimise_tol, int(s.max_iterations), phase=0)
+            x, residual = self.project(x, s.optimise_tol, int(s.max_iterations), phase=0)
             if residual <= s.optimise_tol:
                 x = self.optimise(x)
             value = self.value(x) if residual <= s.optimise_tol and self.convex(x) else np.inf
             key = (value, residual)
             if best is None or key < best_value:
-                best, best_value = x, key
+                best, best_value, best_start = x, key, index
+        self.start = best_start
         return self.polish(best)
 
 
@@ -897,7 +993,7 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
     solver = _Solver(np.asarray(mesh.faces), constraints, objective, settings, progress, clock)
     x, converged = solver.run(starts)
     folded = scale(x)
-    flat = counter_clockwise(lay_out_faces(folded, mesh.faces, central_face(mesh)), mesh.faces)
+    flat = counter_clockwise(lay_out_faces(folded, mesh.faces, layout_face(mesh, folded)), mesh.faces)
     return ExactResult(
         mesh.with_vertices(folded),
         flat,
@@ -907,6 +1003,26 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         time.perf_counter() - clock,
         crease_report(folded, mesh, curves, scale.diagonal),
     )
+
+
+def layout_face(mesh, x):
+    """The face the flat layout starts from: :func:`~compas_curvefold.unfold.central_face`, turned on rings.
+
+    On a ring the layout's two fronts meet half way round, where the seam's
+    edges take up the round-off of the folded mesh's holonomy; an absolute
+    error there is a relative drift inversely proportional to the edges'
+    length, so the start turns round the middle strip until the rulings
+    at the seam are as long as possible.
+    """
+    face = central_face(mesh)
+    if not mesh.closed:
+        return face
+    rows = mesh.rows
+    columns = rows.shape[1]
+    shortest = np.linalg.norm(x[rows[1:]] - x[rows[:-1]], axis=2).min(axis=0)
+    seam = (np.arange(columns)[:, None] + columns // 2 + np.arange(-1, 3)[None, :]) % columns
+    turn = int(np.argmax(shortest[seam].min(axis=1)))
+    return face - face % columns + turn
 
 
 def fold_senses(mesh, x):

@@ -152,12 +152,16 @@ def lay_out_faces(points, faces, start=0):
     """Lay a polygon mesh out in the plane, face by face (a strip unroller).
 
     Face ``start`` is placed in its own best-fit plane; every face reached
-    across an edge whose ends are placed is turned and moved rigidly so that
-    that edge (direction and midpoint) matches, and its vertices not yet
-    placed take their positions from it.  Each vertex is placed once, the
-    first time it is reached (breadth first): faces along the spanning tree
-    keep their folded shape; the others absorb the folded mesh's angle
-    defect, which a central start spreads evenly.
+    across an edge ``u v`` whose ends are placed places its corners not yet
+    placed as apexes of triangles on that edge: at the foot and height the
+    corner has over ``u v`` in 3D, on the side the face's orientation gives.
+    Every edge and diagonal from ``u`` or ``v`` so keeps its folded length to
+    round-off; the placement runs in extended precision (``np.longdouble``
+    where the platform has it), so the round-off of the edge directions does
+    not pile up from face to face.  Each vertex is placed once, the first
+    time it is reached (breadth first): faces along the spanning tree keep
+    their folded shape; the others absorb the folded mesh's angle defect,
+    which a central start spreads evenly.
 
     Parameters
     ----------
@@ -173,15 +177,20 @@ def lay_out_faces(points, faces, start=0):
         Faces counter-clockwise when the folded faces run counter-clockwise
         about their normals.
     """
-    local = planar_frames(points, faces)
+    points = np.asarray(points, dtype=float)
+    faces = np.asarray(faces)
+    normals = face_normals(points, faces)
+    exact = points.astype(np.longdouble)
     edges, edge_faces = edges_from_faces(faces)
     neighbours = [[] for _ in range(len(faces))]
     for (a, b), (left, right) in zip(edges.tolist(), edge_faces.tolist()):
         if right >= 0:
             neighbours[left].append((right, a, b))
             neighbours[right].append((left, b, a))
-    flat = np.full((len(points), 2), np.nan)
-    flat[faces[start]] = local[start]
+    flat = np.full((len(points), 2), np.nan, dtype=np.longdouble)
+    flat[faces[start]] = planar_frames(points, faces[start : start + 1])[0]
+    placed = np.zeros(len(points), dtype=bool)
+    placed[faces[start]] = True
     seen = np.zeros(len(faces), dtype=bool)
     seen[start] = True
     queue = deque([start])
@@ -191,22 +200,32 @@ def lay_out_faces(points, faces, start=0):
                 continue
             seen[g] = True
             queue.append(g)
-            corners = faces[g].tolist()
-            open_corners = [i for i, w in enumerate(corners) if np.isnan(flat[w, 0])]
-            if open_corners:
-                placed = _fit_edge(local[g], corners.index(u), corners.index(v), flat[u], flat[v])
-                flat[faces[g][open_corners]] = placed[open_corners]
-    return flat
+            open_corners = faces[g][~placed[faces[g]]]
+            if len(open_corners):
+                flat[open_corners] = _apexes(exact, flat, u, v, open_corners, normals[g])
+                placed[open_corners] = True
+    return flat.astype(float)
 
 
-def _fit_edge(shape, iu, iv, pu, pv):
-    """The 2D polygon ``shape`` (k, 2) turned and moved so its corners iu, iv best match pu, pv."""
-    d_shape = shape[iv] - shape[iu]
-    d_goal = pv - pu
-    angle = np.arctan2(d_goal[1], d_goal[0]) - np.arctan2(d_shape[1], d_shape[0])
-    c, s = np.cos(angle), np.sin(angle)
-    turned = shape @ np.array([[c, s], [-s, c]])
-    return turned + (0.5 * (pu + pv) - 0.5 * (turned[iu] + turned[iv]))
+def _apexes(points, flat, u, v, corners, normal):
+    """Flat positions (m, 2) of the vertices ``corners`` (m,) of a face, as apexes over its placed edge ``u v``.
+
+    A corner ``w`` lies at ``foot`` along and ``height`` off the edge, as in 3D
+    (``foot = (w - u) . e / |e|``, ``height = |(w - u) x e| / |e|``,
+    ``e = v - u``), to the left of ``u -> v`` when the triangle ``u v w``
+    runs counter-clockwise about the face's ``normal`` (3,).
+    """
+    e = points[v] - points[u]
+    length = np.sqrt(e @ e)
+    w = points[corners] - points[u]
+    foot = w @ e / length
+    cross = np.cross(e, w)
+    height = np.sqrt(np.einsum("ij,ij->i", cross, cross)) / length
+    height = np.where(cross @ normal < 0, -height, height)
+    along = flat[v] - flat[u]
+    along /= np.sqrt(along @ along)
+    left = np.array([-along[1], along[0]])
+    return flat[u] + foot[:, None] * along + height[:, None] * left
 
 
 def unfolding_goals(folded, start, mesh, settings):

@@ -28,11 +28,13 @@ from compas_curvefold.exact import crease_hinges
 from compas_curvefold.exact import develop_exact
 from compas_curvefold.exact import dihedral_angles
 from compas_curvefold.exact import fold_senses
+from compas_curvefold.exact import layout_face
 from compas_curvefold.exact import pleated_start
 from compas_curvefold.io.fold import write_fold
 from compas_curvefold.mesh import strip_mesh
 from compas_curvefold.mesh import strip_topology
 from compas_curvefold.result import FoldResult
+from compas_curvefold.unfold import central_face
 from compas_curvefold.unfold import lay_out_faces
 
 CASES = {
@@ -88,12 +90,59 @@ def test_objective_jacobian_is_the_derivative_of_the_residuals():
     mesh, curves, surface = case_mesh("saddle-bump-arcs", 5)
     rng = np.random.default_rng(5)
     x = mesh.vertices + rng.normal(scale=0.002, size=mesh.vertices.shape)
-    settings = ExactSettings(surface=0.5, fold_min=10.0)
+    settings = ExactSettings(surface=0.5, fold_min=10.0, spacing_min=0.999)
     senses = fold_senses(mesh, pleated_start(mesh, mesh.vertices, 10.0))
     objective = Objective(mesh, curves, mesh.vertices, settings, surface, lambda p, inverse=False: p, senses)
     r, J = objective(x)
+    assert np.count_nonzero(r[-len(mesh.curve_edges()[0]) :]) > 0  # the spacing bound is active somewhere
     expected = finite_difference_jacobian(lambda y: objective(y, jacobian=False), x, h=1e-8)
     assert np.allclose(J.toarray(), expected, atol=1e-4 * np.abs(expected).max())
+
+
+def test_rescaled_planarity_rows_bound_the_metric():
+    mesh, _, _ = case_mesh("saddle-bump-arcs", 6)
+    rng = np.random.default_rng(11)
+    x = mesh.vertices + rng.normal(scale=1e-4, size=mesh.vertices.shape)
+    constraints = Constraints(mesh, mesh.vertices)
+    constraints.rescale(x)
+    rows = np.abs(constraints(x, jacobian=False)[: len(mesh.faces)])
+    planarity = metrics.face_planarity(x, mesh.faces)
+    assert np.all(planarity <= rows * (1 + 1e-9)) and np.all(rows <= 2.0 * planarity * (1 + 1e-9))
+
+
+def wrapped_grid(rows, columns, radius):
+    """A flat grid of unequal quads wrapped round a cylinder (axis y): planar quads, flat vertices."""
+    rng = np.random.default_rng(2)
+    u = np.cumsum(rng.uniform(0.05, 0.15, columns))
+    v = np.cumsum(rng.uniform(0.05, 0.3, rows))
+    uu, vv = np.meshgrid(u, v)
+    points = np.column_stack([radius * np.sin(uu.ravel() / radius), vv.ravel(), radius * np.cos(uu.ravel() / radius)])
+    index = np.arange(rows * columns).reshape(rows, columns)
+    faces = np.stack([index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]], axis=-1).reshape(-1, 4)
+    return points, faces
+
+
+def test_layout_keeps_edges_and_diagonals_of_a_developable_mesh_to_round_off():
+    points, faces = wrapped_grid(9, 40, 0.3)
+    flat = lay_out_faces(points, faces, start=len(faces) // 2)
+    edges, _ = metrics.edges_from_faces(faces)
+    diagonals = np.concatenate([faces[:, [0, 2]], faces[:, [1, 3]]])
+    assert metrics.edge_length_drift(points, flat, edges).max() <= 1e-14
+    assert metrics.edge_length_drift(points, flat, diagonals).max() <= 1e-14
+    assert metrics.flat_overlaps(flat, faces) == 0
+
+
+def test_layout_of_a_ring_starts_opposite_its_longest_rulings(solved):
+    mesh, _, result = solved["bump-rings"]
+    x = result.mesh.vertices
+    face = layout_face(mesh, x)
+    columns = mesh.rows.shape[1]
+    assert face // columns == central_face(mesh) // columns
+    shortest = np.linalg.norm(x[mesh.rows[1:]] - x[mesh.rows[:-1]], axis=2).min(axis=0)
+    seam = (face % columns + columns // 2) % columns
+    assert shortest[seam] >= np.median(shortest)
+    flat_mesh, _, _ = case_mesh("saddle-bump-arcs", 6)
+    assert layout_face(flat_mesh, flat_mesh.vertices) == central_face(flat_mesh)
 
 
 def test_dihedral_gradients_are_the_derivatives_of_the_angles():
@@ -238,6 +287,8 @@ def test_start_positions_are_used_and_checked():
         {"fold": -1.0},
         {"fold_min": 95.0},
         {"pleat": 75.0},
+        {"spacing": -1.0},
+        {"spacing_min": 1.5},
         {"max_iterations": 0},
     ],
 )
@@ -265,6 +316,15 @@ def test_built_in_cases_meet_the_exact_limits(name, fold, rms, worst):
     assert report["converged"] is True
     assert metrics.check_limits(report, "exact") == []
     assert report["crease_deviation_rms"] <= rms and report["crease_deviation_max"] <= worst
+
+
+def test_reference_case_meets_the_exact_limits_at_the_default_divisions():
+    result = pipeline.fold(cases.case_model("hypar-waves"), divisions=32, mode="exact")
+    report = result.report
+    assert report["converged"] is True
+    failures = [f for f in metrics.check_limits(report, "exact") if not f.startswith("crease_deviation_max")]
+    assert failures == []
+    assert report["crease_deviation_rms"] <= 0.02
 
 
 def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
