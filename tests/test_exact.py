@@ -5,12 +5,10 @@ cylinder (developable, so the creases can stay in place), a dome with rings
 (closed creases, K > 0) and a saddle-dome with arcs (both signs of K).
 """
 
-import json
-import shutil
-import subprocess
-
 import numpy as np
 import pytest
+from refolding import kabsch_residual
+from refolding import refold
 
 from compas_curvefold import cases
 from compas_curvefold import metrics
@@ -33,7 +31,6 @@ from compas_curvefold.exact import pleated_start
 from compas_curvefold.io.fold import write_fold
 from compas_curvefold.mesh import strip_mesh
 from compas_curvefold.mesh import strip_topology
-from compas_curvefold.result import FoldResult
 from compas_curvefold.unfold import central_face
 from compas_curvefold.unfold import lay_out_faces
 
@@ -339,70 +336,14 @@ def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
 
 # --------------------------------------------------------------------------- independent consumer
 
-REFOLD_SCRIPT = """
-import fs from "fs";
-import ear from "rabbit-ear";
-const fold = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
-fs.writeFileSync(process.argv[3], JSON.stringify(ear.graph.makeVerticesCoordsFolded(fold, [0])));
-"""
-
-
-@pytest.fixture(scope="module")
-def rabbit_ear(tmp_path_factory):
-    """A folder with rabbit-ear@0.9.32 installed and a refold script, or a skip."""
-    if shutil.which("node") is None or shutil.which("npm") is None:
-        pytest.skip("node and npm are needed to refold with Rabbit Ear")
-    folder = tmp_path_factory.mktemp("rabbit_ear_exact")
-    try:
-        subprocess.run(
-            ["npm", "install", "--prefix", str(folder), "--no-audit", "--no-fund", "rabbit-ear@0.9.32"],
-            check=True,
-            capture_output=True,
-            timeout=300,
-        )
-    except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
-        pytest.skip(f"npm could not install rabbit-ear@0.9.32: {error}")
-    (folder / "refold.mjs").write_text(REFOLD_SCRIPT)
-    return folder
-
-
-def kabsch_residual(moving, fixed):
-    """Max distance between point sets after the best proper rigid motion of ``moving`` onto ``fixed``."""
-    a, b = moving - moving.mean(axis=0), fixed - fixed.mean(axis=0)
-    u, _, vt = np.linalg.svd(a.T @ b)
-    d = np.sign(np.linalg.det(vt.T @ u.T))
-    rotation = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
-    return float(np.linalg.norm(a @ rotation.T - b, axis=1).max())
-
-
-def fold_result(mesh, flat, curves):
-    """The FoldResult of a folded strip mesh and its flat pattern, fold angles measured on the mesh."""
-    angles = metrics.fold_angles(mesh.vertices, mesh.faces, mesh.edges, mesh.edge_faces)
-    return FoldResult(
-        folded=mesh.vertices,
-        flat=flat,
-        faces=mesh.faces,
-        edges=mesh.edges,
-        edge_kind=mesh.edge_kind,
-        fold_angle=angles,
-        assignment=metrics.assign_mountain_valley(angles, mesh.edge_kind),
-        edge_curve=mesh.edge_curve,
-        design_curves=[c.points for c in curves],
-        closed=mesh.closed,
-        report={"mode": "exact"},
-    )
-
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_rabbit_ear_refolds_the_exact_pattern_onto_the_folded_mesh(rabbit_ear, solved, tmp_path, name):
     _, curves, solution = solved[name]
-    result = fold_result(solution.mesh, solution.flat, curves)
+    result = pipeline.fold_result(solution.mesh, solution.flat, curves)
+    result.report = {"mode": "exact"}
     path = tmp_path / "pattern.fold"
     write_fold(path, result)
-    target = tmp_path / "refolded.json"
-    subprocess.run(
-        ["node", "refold.mjs", str(path), str(target)], cwd=rabbit_ear, check=True, capture_output=True, timeout=120
-    )
-    refolded = np.asarray(json.loads(target.read_text()), dtype=float)
+    refolded = refold(rabbit_ear, path)
     assert refolded.shape == result.folded.shape
     assert kabsch_residual(refolded, result.folded) <= 1e-9 * result.diagonal

@@ -8,11 +8,11 @@ available.
 
 import json
 import os
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
+from refolding import kabsch_residual
+from refolding import refold
 from test_metrics import cylinder_result
 from test_metrics import reflected_result
 
@@ -281,50 +281,6 @@ def test_unknown_mode_is_input_error(tmp_path, written):
 
 
 # --------------------------------------------------------------------------- independent consumer
-
-REFOLD_SCRIPT = """
-import fs from "fs";
-import ear from "rabbit-ear";
-const fold = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
-fs.writeFileSync(process.argv[3], JSON.stringify(ear.graph.makeVerticesCoordsFolded(fold, 0)));
-"""
-
-
-@pytest.fixture(scope="session")
-def rabbit_ear(tmp_path_factory):
-    """A folder with rabbit-ear@0.9.32 installed and a refold script, or a skip."""
-    if shutil.which("node") is None or shutil.which("npm") is None:
-        pytest.skip("node and npm are needed to refold with Rabbit Ear")
-    folder = tmp_path_factory.mktemp("rabbit_ear")
-    try:
-        subprocess.run(
-            ["npm", "install", "--prefix", str(folder), "--no-audit", "--no-fund", "rabbit-ear@0.9.32"],
-            check=True,
-            capture_output=True,
-            timeout=300,
-        )
-    except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as error:
-        pytest.skip(f"npm could not install rabbit-ear@0.9.32: {error}")
-    (folder / "refold.mjs").write_text(REFOLD_SCRIPT)
-    return folder
-
-
-def refold(folder, path):
-    """Folded vertex positions that Rabbit Ear computes from a FOLD file's crease pattern and fold angles."""
-    target = path.with_suffix(".refolded.json")
-    subprocess.run(
-        ["node", "refold.mjs", str(path), str(target)], cwd=folder, check=True, capture_output=True, timeout=120
-    )
-    return np.asarray(json.loads(target.read_text()), dtype=float)
-
-
-def kabsch_residual(moving, fixed):
-    """Max distance between point sets after the best proper rigid motion of ``moving`` onto ``fixed``."""
-    a, b = moving - moving.mean(axis=0), fixed - fixed.mean(axis=0)
-    u, _, vt = np.linalg.svd(a.T @ b)
-    d = np.sign(np.linalg.det(vt.T @ u.T))
-    r = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
-    return float(np.linalg.norm(a @ r.T - b, axis=1).max())
 
 
 @pytest.mark.parametrize("build", [reflected_result, cylinder_result])
