@@ -113,6 +113,15 @@ def _build_parser():
     return parser
 
 
+def print_crease_moves(report, count=3, out=None):
+    """The creases that moved most from their design curves (exact mode reports them per crease)."""
+    out = out or sys.stdout
+    moves = report.get("crease_report") or []
+    if moves:
+        worst = ", ".join(f"{m['name'] or m['curve']} {m['deviation_max']:.2%}" for m in moves[:count])
+        print(f"  creases that moved most (max / diagonal): {worst}", file=out)
+
+
 def _printer(quiet):
     def say(text):
         if not quiet:
@@ -163,6 +172,7 @@ def _solve_and_write(model, args, say):
     written = write_outputs(result, out, writers)
     say(f"done in {time.perf_counter() - clock:.1f} s; wrote {len(written)} files to {out}")
     print_table(result.report)
+    print_crease_moves(result.report)
     failures = check_limits(result.report, result.report["mode"])
     for line in failures:
         print(f"  limit not met: {line}")

@@ -226,3 +226,13 @@ def test_sheet_and_scale_problems_are_bad_input_with_nothing_written(extra, word
     err = capsys.readouterr().err
     assert err.startswith("error: ") and words in err and err.count("\n") == 1
     assert not out.exists()
+
+
+def test_exact_mode_says_which_creases_moved_most(tmp_path, capsys):
+    out = tmp_path / "exact"
+    assert main(["demo", "--out", str(out), "--mode", "exact", "--divisions", "6", "--quiet"]) == 0
+    text = capsys.readouterr().out
+    report = json.loads((out / "report.json").read_text())
+    worst = report["crease_report"][0]
+    assert report["mode"] == "exact"
+    assert f"{worst['deviation_max']:.2%}" in text.split("creases that moved most")[1]
