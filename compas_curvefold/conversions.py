@@ -42,7 +42,7 @@ from compas_curvefold.develop import develop
 from compas_curvefold.errors import InputError
 from compas_curvefold.io.drawing import boundary_loops
 from compas_curvefold.io.drawing import crease_runs
-from compas_curvefold.io.rhino import _reverse_u
+from compas_curvefold.io.rhino import reverse_u
 from compas_curvefold.mesh import StripMesh
 from compas_curvefold.mesh import strip_mesh
 from compas_curvefold.mesh import strip_topology
@@ -228,7 +228,7 @@ def surface_data(surface):
         knots_u=np.array([nurbs.KnotsU[i] for i in range(_size(nurbs.KnotsU))], dtype=float),
         knots_v=np.array([nurbs.KnotsV[i] for i in range(_size(nurbs.KnotsV))], dtype=float),
     )
-    return _reverse_u(data) if flipped else data
+    return reverse_u(data) if flipped else data
 
 
 def target_surface(surface):

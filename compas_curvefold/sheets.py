@@ -41,6 +41,7 @@ from compas_curvefold.io.drawing import chain_edges
 from compas_curvefold.io.drawing import crease_runs
 from compas_curvefold.io.drawing import face_edges
 from compas_curvefold.io.drawing import mm_per_unit
+from compas_curvefold.io.dxf import LAYERS
 from compas_curvefold.io.dxf import add_notes
 from compas_curvefold.io.dxf import new_document
 from compas_curvefold.io.svg import add_poly
@@ -52,10 +53,7 @@ MIN_LABEL_MM = 2.5
 SAMPLED_ANGLES = np.radians(np.arange(0.0, 180.0, 1.0))
 SHEET_GAP = 0.1
 SHEET_LAYERS = {
-    "CUT": {"color": 7, "linetype": "Continuous"},
-    "SCORE_MOUNTAIN": {"color": 6, "linetype": "DASHDOT"},
-    "SCORE_VALLEY": {"color": 4, "linetype": "DASHED"},
-    "RULINGS": {"color": 8, "linetype": "Continuous"},
+    **{name: LAYERS[name] for name in ("CUT", "SCORE_MOUNTAIN", "SCORE_VALLEY", "RULINGS")},
     "LABELS": {"color": 3, "linetype": "Continuous"},
     "FRAME": {"color": 8, "linetype": "Continuous"},
 }

@@ -292,7 +292,7 @@ def _surface_data(geometry) -> Tuple[Optional[NurbsSurfaceData], str]:
     if nurbs is None:
         return None, "has no NURBS surface form"
     data = surface_data_from_rhino(nurbs)
-    return (_reverse_u(data) if reversed_face else data), note
+    return (reverse_u(data) if reversed_face else data), note
 
 
 def _curve_data(geometry) -> Tuple[Optional[NurbsCurveData], str]:
@@ -309,7 +309,7 @@ def _nurbs_form(geometry, method: str):
     return convert() if convert is not None else None
 
 
-def _reverse_u(data: NurbsSurfaceData) -> NurbsSurfaceData:
+def reverse_u(data: NurbsSurfaceData) -> NurbsSurfaceData:
     """The same surface with u reversed over the same domain (its normal flips)."""
     knots = np.asarray(data.knots_u, dtype=float)
     degree = int(data.degree_u)
