@@ -2,13 +2,16 @@
 
 Run ``python benchmarks/bench_exact.py`` (``--help`` for sizes).  It prints
 
-* the exact solve on the reference-size case (hypar, 7 wavy creases, 32
-  divisions) and on a large case (about 100k vertices by default): seconds,
-  iterations, the developability figures and the peak memory (tracemalloc's
-  Python-heap peak and the process's maximum resident set);
+* the exact solve on the reference case (``cases.REFERENCE``: the hypar with
+  6 concentric arcs, 32 divisions) and, each in a fresh process so that its
+  peak memory is its own, on the same design at growing divisions and on a
+  large case (25 arcs x 4096 divisions, about 100k vertices, by default):
+  vertices, seconds, levels and iterations, the developability figures, the
+  worst crease deviation and the process's maximum resident set, with the
+  seconds per vertex as a ratio to the reference run;
 * the time each solver needs to bring the developability residual -- the
   larger of ``metrics`` planarity max and angle-defect max -- below 1e-4,
-  1e-8 and 1e-10 on the same strip mesh: exact mode, the Kangaroo mirror
+  1e-8 and 1e-10 on the reference strip mesh: exact mode, the Kangaroo mirror
   (``develop.develop``), ``scipy.optimize.least_squares`` with a
   finite-difference Jacobian on the sparsity pattern (``jac_sparsity``; the
   naive baseline: the same constraints as penalty residuals next to the same
@@ -24,9 +27,9 @@ and writes ``bench_exact.png`` (residual versus time) next to the script.
 
 import argparse
 import os
-import resource
+import subprocess
+import sys
 import time
-import tracemalloc
 
 import numpy as np
 import scipy.sparse as sp
@@ -36,7 +39,6 @@ from compas_curvefold import cases
 from compas_curvefold import metrics
 from compas_curvefold import pattern
 from compas_curvefold import pipeline
-from compas_curvefold import surfaces
 from compas_curvefold.curves import CreaseCurve
 from compas_curvefold.curves import prepare_creases
 from compas_curvefold.develop import DevelopSettings
@@ -52,11 +54,10 @@ from compas_curvefold.metrics import face_planarity
 THRESHOLDS = (1e-4, 1e-8, 1e-10)
 
 
-def hypar_waves(count, divisions):
-    """The reference-like case: hyperbolic paraboloid (height 0.1 on a unit square), wavy creases."""
-    surface = surfaces.HyparSurface(1.0, 0.1)
-    crease_pattern = pattern.parallel_waves(count=count, amplitude=min(0.02, 0.3 / count))
-    curves = prepare_creases(pipeline.model_from_pattern(surface, crease_pattern).curves)
+def hypar_arcs(count, divisions):
+    """The reference design: the straight-edged hypar of the reference case with ``count`` concentric arcs."""
+    surface = cases.CASES[cases.REFERENCE].surface()
+    curves = prepare_creases(pipeline.model_from_pattern(surface, pattern.concentric_arcs(count=count)).curves)
     return strip_mesh(curves, divisions), curves, surface
 
 
@@ -159,34 +160,54 @@ def run_shapeop(mesh, iterations=(1, 3, 10, 30, 100, 300, 1000)):
 # --------------------------------------------------------------------------- reports
 
 
-def timed_solve(label, count, divisions):
-    mesh, curves, surface = hypar_waves(count, divisions)
-    tracemalloc.start()
-    clock = time.perf_counter()
-    result = develop_exact(mesh, curves, surface)
-    seconds = time.perf_counter() - clock
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    x = result.mesh.vertices
-    worst = max(entry["deviation_max"] for entry in result.crease_report)
+SIZE_SCRIPT = """
+import resource, sys, time
+import numpy as np
+sys.path.insert(0, {here!r})
+from bench_exact import hypar_arcs
+from compas_curvefold.exact import develop_exact
+from compas_curvefold.metrics import angle_defects, face_planarity
+mesh, curves, surface = hypar_arcs({count}, {divisions})
+clock = time.perf_counter()
+result = develop_exact(mesh, curves, surface)
+seconds = time.perf_counter() - clock
+x = result.mesh.vertices
+print(len(x), seconds, len(set(result.history["divisions"])), result.iterations, int(result.converged),
+      face_planarity(x, mesh.faces).max(), np.nanmax(angle_defects(x, mesh.faces)),
+      max(e["deviation_max"] for e in result.crease_report), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+"""
+
+
+def timed_solve(count, divisions):
+    """The exact solve of ``hypar_arcs(count, divisions)`` in a fresh process: its figures as a dict."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    script = SIZE_SCRIPT.format(here=here, count=count, divisions=divisions)
+    output = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
+    keys = ("vertices", "seconds", "levels", "iterations", "converged", "planarity", "defect", "deviation", "rss")
+    return dict(zip(keys, (float(v) for v in output.split())))
+
+
+def size_table(sizes):
+    """Seconds and memory of the exact solve against mesh size, per vertex as a ratio to the first size."""
     print(
-        f"{label}: {len(x)} vertices, {seconds:.2f} s, {result.iterations} iterations, converged {result.converged}, "
-        f"planarity {face_planarity(x, mesh.faces).max():.1e}, "
-        f"angle defect {np.nanmax(angle_defects(x, mesh.faces)):.1e}, "
-        f"crease deviation max {worst:.4f}, peak Python heap {peak / 2**20:.0f} MiB, max RSS {rss:.0f} MiB"
+        "\n| arcs x divisions | vertices | seconds | s / vertex (ratio) | levels | iterations | planarity "
+        "| angle defect | crease max | max RSS |"
     )
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    base = None
+    for count, divisions in sizes:
+        row = timed_solve(count, divisions)
+        per_vertex = row["seconds"] / row["vertices"]
+        base = base or per_vertex
+        print(
+            f"| {count} x {divisions} | {row['vertices']:.0f} | {row['seconds']:.2f} | {per_vertex / base:.2f} "
+            f"| {row['levels']:.0f} | {row['iterations']:.0f} | {row['planarity']:.1e} | {row['defect']:.1e} "
+            f"| {100 * row['deviation']:.2f} % | {row['rss']:.0f} MiB |"
+            + ("" if row["converged"] else " (not converged)")
+        )
 
 
-CASE_TABLE = (
-    ("hypar-waves", 32),
-    ("hypar-waves", 16),
-    ("saddle-waves", 16),
-    ("cylinder-waves", 16),
-    ("bump-rings", 16),
-    ("saddle-bump-arcs", 16),
-    ("hypar-rings", 16),
-)
+CASE_TABLE = tuple((name, 32) for name in cases.CASES)
 
 
 def case_table():
@@ -206,7 +227,7 @@ def case_table():
 
 
 def comparison(count, divisions):
-    mesh, curves, surface = hypar_waves(count, divisions)
+    mesh, curves, surface = hypar_arcs(count, divisions)
     traces = {
         "exact": run_exact(mesh, curves, surface),
         "kangaroo": run_kangaroo(mesh, curves),
@@ -246,7 +267,7 @@ def plot(traces, path, vertices):
         axes.axhline(threshold, color="grey", lw=0.5, ls="--")
     axes.set_xlabel("seconds")
     axes.set_ylabel("max(planarity, angle defect)")
-    axes.set_title(f"developability residual vs time, hypar waves, {vertices} vertices")
+    axes.set_title(f"developability residual vs time, reference case, {vertices} vertices")
     axes.legend()
     figure.tight_layout()
     figure.savefig(path, dpi=120)
@@ -255,17 +276,19 @@ def plot(traces, path, vertices):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--large-curves", type=int, default=26, help="creases of the large case")
-    parser.add_argument("--large-divisions", type=int, default=4000, help="divisions of the large case")
-    parser.add_argument("--skip-large", action="store_true", help="leave out the large case")
+    parser.add_argument("--large-curves", type=int, default=25, help="arcs of the large case")
+    parser.add_argument("--large-divisions", type=int, default=4096, help="divisions of the large case")
+    parser.add_argument("--skip-large", action="store_true", help="leave out the sizes above 10k vertices")
     parser.add_argument("--skip-cases", action="store_true", help="leave out the table of built-in cases")
     args = parser.parse_args()
-    timed_solve("reference size", 7, 32)
-    comparison(7, 32)
+    reference = len(cases.case_model(cases.REFERENCE).curves)
+    sizes = [(reference, d) for d in (32, 128, 512, 2048)]
+    if not args.skip_large:
+        sizes += [(reference, 16384), (args.large_curves, args.large_divisions)]
+    size_table(sizes)
+    comparison(reference, 32)
     if not args.skip_cases:
         case_table()
-    if not args.skip_large:
-        timed_solve("large", args.large_curves, args.large_divisions)
 
 
 if __name__ == "__main__":

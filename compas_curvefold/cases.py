@@ -1,17 +1,28 @@
 """Built-in cases: target surfaces with crease patterns, shipped as .3dm files in ``data/``.
 
 The reference case of the paper's §4 is a hyperbolic paraboloid with a
-curved-crease pattern.  Each case is a target surface (``surfaces``) and a
-2D pattern (``pattern``) flowed onto it; :func:`write_case_3dm` stores it as
-a Rhino file (surface on layer ``surface``, creases as degree-3 NURBS on
-layer ``creases``), and :func:`built_in_case` reads the shipped file back
-through the same reader as ``curvefold run``.
+curved-crease pattern: :data:`REFERENCE`, the straight-edged hypar with six
+concentric arcs.  Each case is a target surface (``surfaces``) and a 2D
+pattern (``pattern``) flowed onto it; :func:`write_case_3dm` stores it as a
+Rhino file (surface on layer ``surface``, creases as degree-3 NURBS on layer
+``creases``), and :func:`built_in_case` reads the shipped file back through
+the same reader as ``curvefold run``.
 
 The Kangaroo mirror holds the creases on the target surface, so its strips
 hug the surface and the folded mesh keeps the surface's total Gaussian
 curvature as angle defect (Gauss-Bonnet); flattening then has to stretch
 edges by roughly |K| r^2 / 8 over a sheet of radius r.  The built-in
 surfaces are curved so that this stays within the 3 % drift limit.
+
+Exact mode makes the strips developable and moves the creases instead.
+At a folded curved crease the two strips' tangent planes are mirror images
+in the crease's osculating plane, so a crease can only bend out of the
+sheet where it also bends within it (its normal curvature is at most its
+curvature times the sine of half the fold angle).  Creases that curve one
+way all along (arcs, rings) fold exactly close to their design curves;
+waves, whose in-sheet curvature changes sign, must straighten out of the
+surface near their inflections: on ``hypar-waves`` they move 5 % of the
+diagonal, which its crease report states.
 """
 
 import os
@@ -54,8 +65,14 @@ class Case:
 
 
 CASES = {
+    "hypar-arcs": Case(
+        "hyperbolic paraboloid with straight edges, 6 concentric arcs (the reference case)",
+        lambda: surfaces.HyparSurface(size=1.0, height=0.1, form="corners"),
+        lambda: patterns.concentric_arcs(count=6),
+        "hypar_arcs.3dm",
+    ),
     "hypar-waves": Case(
-        "hyperbolic paraboloid, 7 parallel wavy creases (the reference case)",
+        "hyperbolic paraboloid, 7 parallel wavy creases (waves cannot fold exactly on it)",
         lambda: surfaces.HyparSurface(size=1.0, height=0.1, form="saddle"),
         lambda: patterns.parallel_waves(count=7, amplitude=0.02),
         "hypar_waves.3dm",
@@ -78,6 +95,12 @@ CASES = {
         lambda: patterns.concentric_rings(count=6, hole=0.3, rectangle=(0.0, 0.1, 1.0, 0.9)),
         "bump_rings.3dm",
     ),
+    "bump-arcs": Case(
+        "dome (K > 0), 6 open arcs",
+        lambda: surfaces.bump(size=1.0, height=0.08),
+        lambda: patterns.concentric_arcs(count=6),
+        "bump_arcs.3dm",
+    ),
     "saddle-bump-arcs": Case(
         "freeform with K < 0 and K > 0 regions, 6 arcs",
         lambda: surfaces.saddle_bump(size=1.0, height=0.06),
@@ -91,6 +114,10 @@ CASES = {
         "cylinder_waves.3dm",
     ),
 }
+
+
+REFERENCE = "hypar-arcs"
+"""The reference case: default of ``curvefold demo`` and :func:`built_in_case`."""
 
 
 def case_model(name):
@@ -130,7 +157,7 @@ def case_path(name):
     return os.path.join(DATA, _case(name).filename)
 
 
-def built_in_case(name="hypar-waves"):
+def built_in_case(name=REFERENCE):
     """The model of a built-in case, read from its shipped .3dm file like ``curvefold run`` does."""
     from compas_curvefold.pipeline import model_from_3dm
 

@@ -10,6 +10,7 @@ import sys
 import time
 
 from compas_curvefold import __version__
+from compas_curvefold.cases import REFERENCE
 from compas_curvefold.errors import InputError
 
 TABLE_KEYS = (
@@ -86,7 +87,7 @@ def _build_parser():
     def solve_options(p):
         p.add_argument("--out", default=None, help="output folder (default: ./curvefold-<name>)")
         p.add_argument(
-            "--mode", default="kangaroo", help="kangaroo (the paper's goals, default) or exact (exactly developable)"
+            "--mode", default="exact", help="exact (exactly developable, default) or kangaroo (the paper's goals)"
         )
         p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
         p.add_argument("--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations")
@@ -97,7 +98,7 @@ def _build_parser():
         p.add_argument("--quiet", action="store_true", help="print only the final table")
 
     demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
-    demo.add_argument("--case", default="hypar-waves", help="built-in case (see 'curvefold cases')")
+    demo.add_argument("--case", default=REFERENCE, help="built-in case (see 'curvefold cases')")
     solve_options(demo)
     run = commands.add_parser("run", help="a target surface and crease curves from a .3dm file")
     run.add_argument("input", help="the .3dm file")
@@ -132,7 +133,7 @@ def _printer(quiet):
 
 def _progress(say):
     def progress(stage, i, total):
-        say(f"  {stage:8s} {i:6d} / {total} iterations")
+        say(f"  {stage:8s} {i:6d} / {total} {'levels' if stage == 'exact' else 'iterations'}")
 
     return progress
 

@@ -156,6 +156,11 @@ class CurveSet:
             foot[lost], s[lost], segment[lost] = self.track(points[lost], curve_of[lost])
         return foot, s, segment
 
+    def tangents(self, segment):
+        """Unit tangents (m, 3) of the global segments ``segment`` (m,) (as :meth:`track` returns them)."""
+        d = self.points[segment + 1] - self.points[segment]
+        return d / np.maximum(np.linalg.norm(d, axis=1), 1e-300)[:, None]
+
     def _project(self, points, first, last, candidates):
         """Best projection of every point onto its candidate segments ((c, m) global indices)."""
         a = np.minimum(np.maximum(candidates, first), last)

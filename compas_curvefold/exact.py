@@ -73,8 +73,11 @@ from scipy.sparse.linalg import splu
 from compas_curvefold.curves import CreaseCurve
 from compas_curvefold.curves import CurveSet
 from compas_curvefold.errors import InputError
+from compas_curvefold.mesh import strip_mesh
+from compas_curvefold.metrics import EDGE_SAMPLES
 from compas_curvefold.metrics import angle_defects
 from compas_curvefold.metrics import boundary_vertices
+from compas_curvefold.metrics import edge_samples
 from compas_curvefold.metrics import face_planarity
 from compas_curvefold.unfold import central_face
 from compas_curvefold.unfold import counter_clockwise
@@ -85,6 +88,11 @@ _TINY = 1e-300
 _POLISH_DAMPING = 1e-18
 # The final projection goes on while its residual falls, down to this.
 _ROUND_OFF = 1e-15
+# Rejected SQP steps in a row after which a level refined from a coarser one stops (it starts near its optimum).
+_PATIENCE = 3
+# Smallest regularisation factorised by a projection step; smaller ones are reached by iterative refinement.
+_STABLE_DAMPING = 1e-10
+_REFINEMENTS = 3
 # Second-order corrections of an SQP step (with its own factorisation) before projection steps take over.
 _CORRECTIONS = 4
 
@@ -147,6 +155,9 @@ class ExactSettings:
     max_iterations : int
         Safety limit on the steps of each phase; reaching it in the final
         projection means the solve did not converge.
+    coarsest : int
+        Divisions of the coarsest level of the solve (see :func:`division_levels`);
+        at least the mesh's divisions: one level.
     """
 
     planarity_tol: float = 1e-10
@@ -167,6 +178,7 @@ class ExactSettings:
     damping: float = 1.0
     regularisation: float = 1e-12
     max_iterations: int = 300
+    coarsest: int = 16
 
     def check(self):
         """Raise InputError on settings no solve can use."""
@@ -187,6 +199,8 @@ class ExactSettings:
             raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
         if not 0.0 <= self.convexity < 1.0:
             raise InputError(f"convexity is {self.convexity}; give a sine from 0 to 1")
+        if int(self.coarsest) < 3:
+            raise InputError(f"coarsest is {self.coarsest} divisions; give at least 3")
         if int(self.max_iterations) < 1:
             raise InputError(f"max_iterations is {self.max_iterations}; give at least 1")
 
@@ -242,14 +256,11 @@ def _corners(faces):
 
 def _cross(a, b):
     """Row-wise cross products of (m, 3) arrays."""
-    return np.stack(
-        [
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ],
-        axis=1,
-    )
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def _dot(a, b):
@@ -352,6 +363,32 @@ def crease_hinges(mesh):
     return np.stack([a, b, after(left, b), after(right, a)])
 
 
+class _Assembler:
+    """Sparse matrices whose pattern stays the same from call to call, assembled from (rows, cols, vals).
+
+    The pattern of every key is sorted and its duplicates found once; later
+    calls only sum the values into place (``np.bincount``), which costs far
+    less than a COO to CSR conversion per call.
+    """
+
+    def __init__(self):
+        self._patterns = {}
+
+    def __call__(self, key, rows, cols, vals, shape):
+        """The csr matrix ``shape`` with ``vals`` summed at (rows, cols)."""
+        pattern = self._patterns.get(key)
+        if pattern is None or pattern[0] != len(vals):
+            linear = np.asarray(rows, dtype=np.int64) * shape[1] + np.asarray(cols, dtype=np.int64)
+            unique, inverse = np.unique(linear, return_inverse=True)
+            row_of, col_of = np.divmod(unique, shape[1])
+            indptr = np.searchsorted(row_of, np.arange(shape[0] + 1))
+            pattern = (len(vals), inverse.ravel(), col_of, indptr)
+            self._patterns[key] = pattern
+        _, inverse, indices, indptr = pattern
+        data = np.bincount(inverse, weights=vals, minlength=len(indices))
+        return sp.csr_matrix((data, indices, indptr), shape=shape)
+
+
 def _vertex_columns(vertices):
     """Columns (m, 3) of the coordinates of vertices (m,)."""
     return 3 * np.asarray(vertices)[:, None] + np.arange(3)
@@ -385,6 +422,7 @@ class Constraints:
         self.rescale(x0)
         self.ring = mesh.rows[0] if mesh.closed else None
         self.m = len(self.faces) + len(self.interior) + (3 if mesh.closed else 0)
+        self._assemble = _Assembler()
 
     def rescale(self, x):
         """Fix every quad's scale ``|d1 x d2| (|d1| + |d2|) / 2`` (diagonals ``d1``, ``d2``) at positions x.
@@ -429,9 +467,7 @@ class Constraints:
                 rows.append(r)
                 cols.append(cc)
                 vals.append(v)
-        A = sp.csr_matrix(
-            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(self.m, 3 * self.n)
-        )
+        A = self._assemble("A", np.concatenate(rows), np.concatenate(cols), np.concatenate(vals), (self.m, 3 * self.n))
         return c, A
 
     # -- holonomy of an annulus: develop the outer boundary through its corner angles
@@ -493,19 +529,6 @@ class Constraints:
 # --------------------------------------------------------------------------- objective
 
 
-def _curve_tangents(curve_set, s, curve_of):
-    """Unit tangents (m, 3) of the curves of a CurveSet at arc lengths s (m,)."""
-    tangents = np.empty((len(s), 3))
-    for index, curve in enumerate(curve_set.curves):
-        mine = curve_of == index
-        if not np.any(mine):
-            continue
-        segment = np.clip(np.searchsorted(curve.arclength, s[mine], side="right") - 1, 0, len(curve.points) - 2)
-        d = curve.points[segment + 1] - curve.points[segment]
-        tangents[mine] = d / np.maximum(np.linalg.norm(d, axis=1), _TINY)[:, None]
-    return tangents
-
-
 def _second_differences(mesh):
     """(p, n) csr: second differences along every curve (cyclic on rings), interior points of open curves."""
     rows = mesh.rows
@@ -549,8 +572,9 @@ class Objective:
         self.pinned[mesh.end_vertices()] = True
         self.rest = rest
         self.weight = settings.crease
-        _, s = self.curves.closest(rest, self.curve_of)
-        tangent = _curve_tangents(self.curves, s, self.curve_of) * settings.slide
+        self._hints = {}
+        self._assemble = _Assembler()
+        tangent = self._feet(rest, self.curve_of, "vertices")[1] * settings.slide
         self.slide = sp.csr_matrix(
             (tangent.ravel(), (np.repeat(np.arange(self.n), 3), np.arange(3 * self.n))), shape=(self.n, 3 * self.n)
         )
@@ -573,16 +597,16 @@ class Objective:
 
     def __call__(self, x, jacobian=True):
         """Residuals (p,) and, when asked, their Jacobian (p, 3n) csr, re-linearised at ``x``."""
-        foot, s = self.curves.closest(x, self.curve_of)
-        t = _curve_tangents(self.curves, s, self.curve_of)
+        foot, t = self._feet(x, self.curve_of, "vertices")
         t[self.pinned] = 0.0
         foot[self.pinned] = self.rest[self.pinned]
         projector = np.eye(3)[None] - t[:, :, None] * t[:, None, :]
         d = x - foot
         r_curve = self.weight * np.einsum("nij,nj->ni", projector, d).ravel()
+        r_chord, chord_projector = self._chord_residuals(x)
         r_slide = self.slide @ x.ravel() - self.slide_rest
         r_fair = self.fair @ x.ravel() - self.fair_rest
-        parts = [r_curve, r_slide, r_fair]
+        parts = [r_curve, r_chord, r_slide, r_fair]
         if self.surface is not None:
             normal, offset = self._surface_planes(x)
             centre = x[self.faces].mean(axis=1)
@@ -599,7 +623,7 @@ class Objective:
         r = np.concatenate(parts)
         if not jacobian:
             return r
-        blocks = [self._curve_jacobian(projector), self.slide, self.fair]
+        blocks = [self._curve_jacobian(projector), self._chord_jacobian(chord_projector), self.slide, self.fair]
         if self.surface is not None:
             blocks.append(self._surface_jacobian(normal))
         if self.hinges is not None:
@@ -615,7 +639,7 @@ class Objective:
         cols = np.concatenate([_vertex_columns(who) for who in self.hinges], axis=1)
         vals = np.concatenate([grad * scale[:, None] for grad in grads], axis=1)
         rows = np.repeat(np.arange(h), cols.shape[1])
-        return sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(h, 3 * self.n))
+        return self._assemble("fold", rows, cols.ravel(), vals.ravel(), (h, 3 * self.n))
 
     def _spacing_jacobian(self, edge, length, active):
         """(e_c, 3n) csr of the spacing bound: the crease edges' relative length gradients where it is active."""
@@ -625,12 +649,42 @@ class Objective:
         cols = np.concatenate([_vertex_columns(self.spaced[:, 0]), _vertex_columns(self.spaced[:, 1])], axis=1)
         vals = np.concatenate([-grad, grad], axis=1)
         rows = np.repeat(np.arange(e), 6)
-        return sp.csr_matrix((vals.ravel(), (rows, cols.ravel())), shape=(e, 3 * self.n))
+        return self._assemble("spacing", rows, cols.ravel(), vals.ravel(), (e, 3 * self.n))
+
+    def _feet(self, points, curve_of, key):
+        """Foot points (m, 3) of points on their curves and the curves' unit tangents there (m, 3).
+
+        The search starts at the segments found by the previous call with
+        the same ``key`` (the positions move little from call to call).
+        """
+        foot, _, segment = self.curves.track(points, curve_of, self._hints.get(key))
+        self._hints[key] = segment
+        return foot, self.curves.tangents(segment)
+
+    def _chord_residuals(self, x):
+        """Distances (3 e_c,) of the crease edges' midpoints to their curves' tangent lines, and the projectors.
+
+        Without them a long edge could cut straight across a bend of its
+        curve while its two ends stay on it.
+        """
+        midpoint = 0.5 * (x[self.spaced[:, 0]] + x[self.spaced[:, 1]])
+        curve = self.curve_of[self.spaced[:, 0]]
+        foot, t = self._feet(midpoint, curve, "chords")
+        projector = np.eye(3)[None] - t[:, :, None] * t[:, None, :]
+        return self.weight * np.einsum("nij,nj->ni", projector, midpoint - foot).ravel(), projector
+
+    def _chord_jacobian(self, projector):
+        """(3 e_c, 3n) csr of :meth:`_chord_residuals`: half the projector on either end of every edge."""
+        e = len(self.spaced)
+        rows = np.tile(np.repeat(np.arange(3 * e), 3), 2)
+        cols = np.concatenate([np.repeat(_vertex_columns(end), 3, axis=0).ravel() for end in self.spaced.T])
+        vals = np.tile(0.5 * self.weight * projector.ravel(), 2)
+        return self._assemble("chords", rows, cols, vals, (3 * e, 3 * self.n))
 
     def _curve_jacobian(self, projector):
         rows = np.repeat(np.arange(3 * self.n), 3)
         cols = np.repeat(_vertex_columns(np.arange(self.n)), 3, axis=0).ravel()
-        return sp.csr_matrix((self.weight * projector.ravel(), (rows, cols)), shape=(3 * self.n, 3 * self.n))
+        return self._assemble("vertices", rows, cols, self.weight * projector.ravel(), (3 * self.n, 3 * self.n))
 
     def _surface_planes(self, x):
         """Unit normals (f, 3) and offsets (f,) of the surface's tangent planes at the face centres' foot points."""
@@ -646,7 +700,7 @@ class Objective:
         rows = np.repeat(np.arange(f), 12)
         cols = _vertex_columns(self.faces.ravel()).ravel()
         vals = np.repeat(self.surface_weight * 0.25 * normal[:, None, :], 4, axis=1).ravel()
-        return sp.csr_matrix((vals, (rows, cols)), shape=(f, 3 * self.n))
+        return self._assemble("surface", rows, cols, vals, (f, 3 * self.n))
 
 
 # --------------------------------------------------------------------------- solve
@@ -681,8 +735,19 @@ def saddle_matrix(H, A, delta):
     return sp.csc_matrix((vals, (rows, cols)), shape=(n + m, n + m))
 
 
-def factor_saddle(H, A, delta):
+def factor_saddle(H, A, delta, target=None):
     """LU of :func:`saddle_matrix`, raising ``delta`` a thousandfold while the factorisation is singular.
+
+    Parameters
+    ----------
+    H, A : sparse matrices
+    delta : float
+        Regularisation of the factorised matrix.
+    target : float, optional
+        Solve for the matrix with this (smaller) regularisation instead,
+        by iterative refinement on the factorisation with ``delta``: the
+        diagonal-pivot LU of a quasi-definite matrix is stable only while
+        its regularisation is not too small.
 
     Returns
     -------
@@ -700,7 +765,18 @@ def factor_saddle(H, A, delta):
             if delta > 1e-3:
                 raise
             delta *= 1e3
-    return lambda top, bottom: lu.solve(np.concatenate([top, bottom]))[:n]
+    if target is None or target >= delta:
+        return lambda top, bottom: lu.solve(np.concatenate([top, bottom]))[:n]
+    exact = saddle_matrix(H, A, target).tocsr()
+
+    def solve(top, bottom):
+        rhs = np.concatenate([top, bottom])
+        z = lu.solve(rhs)
+        for _ in range(_REFINEMENTS):
+            z += lu.solve(rhs - exact @ z)
+        return z[:n]
+
+    return solve
 
 
 def kkt_step(J, r, A, c, mu, delta):
@@ -726,15 +802,19 @@ def kkt_step(J, r, A, c, mu, delta):
     return dx, float(gradient @ dx + 0.5 * Jdx @ Jdx), lambda c_new: solve(zeros, -c_new)
 
 
-def projection_step(A, c, damping):
+def projection_step(A, c, damping, refine=False):
     """The minimum-norm Gauss-Newton step ``-A^T (A A^T + damping I)^-1 c`` onto the linearised constraints, (3n,).
 
     Solved as the augmented system ``[[I, A^T], [A, -damping I]]`` rather than
     through ``A A^T``, whose condition number is the square of ``A``'s: near
-    dependent constraints keep the step accurate to round-off.
+    dependent constraints keep the step accurate to round-off.  With
+    ``refine`` the system is factorised with a damping of at least
+    ``_STABLE_DAMPING`` and solved for ``damping`` by iterative refinement.
     """
     n = A.shape[1]
-    return factor_saddle(sp.identity(n), A, damping)(np.zeros(n), -c)
+    if not refine:
+        return factor_saddle(sp.identity(n), A, damping)(np.zeros(n), -c)
+    return factor_saddle(sp.identity(n), A, max(damping, _STABLE_DAMPING), target=damping)(np.zeros(n), -c)
 
 
 def pleated_start(mesh, x, tilt):
@@ -776,6 +856,7 @@ class _Solver:
     """The three phases of :func:`develop_exact` on scaled positions, with their history."""
 
     KEYS = (
+        "divisions",
         "start",
         "iteration",
         "phase",
@@ -789,16 +870,19 @@ class _Solver:
         "seconds",
     )
 
-    def __init__(self, faces, constraints, objective, settings, progress, clock):
-        self.faces = faces
-        self.constraints = constraints
-        self.objective = objective
+    def __init__(self, settings, clock):
         self.settings = settings
-        self.progress = progress or (lambda i, total: None)
         self.clock = clock
         self.iterations = 0
         self.start = 0
         self.history = {key: [] for key in self.KEYS}
+
+    def use(self, problem):
+        """Solve the given level from now on."""
+        self.faces = np.asarray(problem.mesh.faces)
+        self.constraints = problem.constraints
+        self.objective = problem.objective
+        self.divisions = problem.divisions
 
     def figures(self, x, c):
         """Planarity max, angle-defect max (metrics definitions) and holonomy residual max."""
@@ -815,10 +899,9 @@ class _Solver:
     def record(self, phase, x, c, f, step, mu):
         """Append one history row; returns the feasibility figures."""
         figures = self.figures(x, c)
-        row = (self.start, self.iterations, phase, np.abs(c).max(initial=0.0), *figures, f, step, mu)
+        row = (self.divisions, self.start, self.iterations, phase, np.abs(c).max(initial=0.0), *figures, f, step, mu)
         for key, value in zip(self.KEYS, row + (time.perf_counter() - self.clock,)):
             self.history[key].append(float(value))
-        self.progress(self.iterations, 3 * int(self.settings.max_iterations))
         return figures
 
     def value(self, x):
@@ -873,22 +956,29 @@ class _Solver:
             return x, np.inf
         return self.project(x, tol, 8)
 
-    def optimise(self, x):
-        """SQP steps from a point that meets the constraints to ``optimise_tol``."""
+    def optimise(self, x, mu, patience):
+        """SQP steps from a point that meets the constraints to ``optimise_tol``.
+
+        Starts with damping ``mu`` and gives up after ``patience`` rejected
+        steps in a row (or when ``mu`` passes 1e10); returns the positions
+        and the last damping.
+        """
         s = self.settings
         r, J = self.objective(x)
         c, A = self.constraints(x)
         f = 0.5 * float(r @ r)
-        mu = s.damping
+        rejected = 0
         for _ in range(int(s.max_iterations)):
             dx, predicted, correct = kkt_step(J, r, A, c, mu, s.regularisation)
             trial, residual = self.corrected(x + dx.reshape(-1, 3), correct, f)
             f_trial = self.value(trial) if residual <= s.optimise_tol else np.inf
             if not (f_trial < f and self.convex(trial)):
                 mu *= 4.0
-                if mu > 1e10:
-                    return x
+                rejected += 1
+                if mu > 1e10 or rejected >= patience:
+                    return x, mu
                 continue
+            rejected = 0
             ratio = (f_trial - f) / predicted if predicted < 0 else 0.0
             mu = mu / 5.0 if ratio > 0.75 else (mu * 2.0 if ratio < 0.25 else mu)
             decrease = (f - f_trial) / max(f, _TINY)
@@ -900,8 +990,8 @@ class _Solver:
             self.iterations += 1
             self.record(1, x, c, f, step, mu)
             if decrease <= s.objective_tol or step <= s.step_tol:
-                return x
-        return x
+                return x, mu
+        return x, mu
 
     def polish(self, x):
         """Gauss-Newton on the constraints alone until the tolerances hold and the residual stops falling.
@@ -909,20 +999,27 @@ class _Solver:
         Going on to round-off once the tolerances hold costs a step or two
         (the convergence is quadratic) and keeps the face-by-face layout's
         edge-length drift at round-off too.  A step that does not lower the
-        residual is retried with a hundredfold damping (Levenberg-Marquardt).
+        residual is retried once by iterative refinement on a factorisation
+        with a stable damping (large meshes, whose factorisation at the
+        smallest damping loses its accuracy), then with a hundredfold
+        damping (Levenberg-Marquardt).
         """
         s = self.settings
         self.constraints.rescale(x)
         c, A = self.constraints(x)
         figures = self.figures(x, c)
         damping = _POLISH_DAMPING
+        refine = False
         for _ in range(int(s.max_iterations)):
-            dx = projection_step(A, c, damping).reshape(-1, 3)
+            dx = projection_step(A, c, damping, refine).reshape(-1, 3)
             trial = x + dx
             c_trial, A_trial = self.constraints(trial)
-            falling = np.linalg.norm(c_trial) < np.linalg.norm(c)
+            falling = bool(np.linalg.norm(c_trial) < np.linalg.norm(c))
             if self.feasible(figures) and (np.abs(c).max() <= _ROUND_OFF or not falling):
                 break
+            if not falling and not refine and damping < _STABLE_DAMPING:
+                refine = True
+                continue
             if not falling:
                 damping = max(100.0 * damping, 1e-12)
                 if damping > 1.0:
@@ -934,30 +1031,89 @@ class _Solver:
             figures = self.record(2, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), damping)
         return x, self.feasible(figures)
 
-    def run(self, starts):
-        """Projection and SQP from every start, then the final projection of the best.
+    def best_of(self, starts, mu, patience=np.inf):
+        """Projection and SQP (see :meth:`optimise`) from every start.
 
-        Returns the final scaled positions and whether every tolerance was met.
+        Returns the scaled positions that end closest to the design and the
+        damping their SQP ended with.
         """
         s = self.settings
-        best, best_value, best_start = None, (np.inf, np.inf), 0
+        best, best_value, best_start, best_mu = None, (np.inf, np.inf), 0, mu
         for index, x in enumerate(starts):
             self.start = index
             c = self.constraints(x, jacobian=False)
             self.record(0, x, c, self.value(x), 0.0, 0.0)
             x, residual = self.project(x, s.optimise_tol, int(s.max_iterations), phase=0)
+            ended = mu
             if residual <= s.optimise_tol:
-                x = self.optimise(x)
+                x, ended = self.optimise(x, mu, patience)
             value = self.value(x) if residual <= s.optimise_tol and self.convex(x) else np.inf
             key = (value, residual)
             if best is None or key < best_value:
-                best, best_value, best_start = x, key, index
+                best, best_value, best_start, best_mu = x, key, index, ended
         self.start = best_start
-        return self.polish(best)
+        return best, best_mu
+
+
+def division_levels(divisions, coarsest):
+    """Divisions of the levels of the solve, coarsest first.
+
+    ``divisions`` is halved (rounded up) while the half stays at or above
+    ``coarsest``: 32 with 16 gives [16, 32], 24 with 16 gives [24] and 100 with
+    16 gives [25, 50, 100].
+    """
+    levels = [int(divisions)]
+    while (levels[-1] + 1) // 2 >= max(int(coarsest), 3):
+        levels.append((levels[-1] + 1) // 2)
+    return levels[::-1]
+
+
+def prolong(x, coarse, fine):
+    """Positions of a coarse strip mesh carried to a finer one on the same curves, (n_fine, 3).
+
+    Fine vertex k of a curve sits at the same fraction of the curve's
+    divisions as on the coarse mesh, interpolated linearly along the coarse
+    crease polyline.  Where the fine divisions are a multiple of the coarse
+    ones every fine quad lies in a coarse quad and every fine vertex keeps
+    the coarse angle sums, so a developable coarse mesh stays developable.
+    """
+    fractions = np.arange(fine.n_per_curve) * coarse.divisions / fine.divisions
+    left = np.minimum(np.floor(fractions).astype(int), coarse.divisions)
+    weight = (fractions - left)[None, :, None]
+    right = (left + 1) % coarse.n_per_curve if coarse.closed else np.minimum(left + 1, coarse.n_per_curve - 1)
+    rows = x[coarse.rows]
+    return ((1.0 - weight) * rows[:, left % coarse.n_per_curve] + weight * rows[:, right]).reshape(-1, 3)
+
+
+@dataclass
+class _Problem:
+    """One level of the solve: its strip mesh, scaled untouched positions, constraints and objective."""
+
+    mesh: object
+    rest: np.ndarray
+    constraints: object
+    objective: object
+
+    @property
+    def divisions(self):
+        return self.mesh.divisions
+
+
+def _problem(mesh, curves, scale, x, settings, surface, signs_from):
+    """The level of ``mesh`` (untouched, model units): quad scales fixed at x, fold senses at signs_from (scaled)."""
+    rest = scale(mesh.vertices, inverse=True)
+    signs = fold_senses(mesh, signs_from)
+    return _Problem(mesh, rest, Constraints(mesh, x), Objective(mesh, curves, rest, settings, surface, scale, signs))
 
 
 def develop_exact(mesh, curves, surface=None, settings=None, start=None, progress=None):
     """Make a strip mesh exactly developable while keeping its creases near their design curves.
+
+    Without ``start`` the solve runs on a hierarchy of strip meshes on the
+    same curves (:func:`division_levels` down to ``settings.coarsest``): the
+    coarsest level is solved from the untouched mesh and its pleated copy,
+    every finer level starts from the level below (:func:`prolong`) and
+    goes on from there, and the final projection runs on the finest.
 
     Parameters
     ----------
@@ -969,9 +1125,10 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         Needed when ``settings.surface > 0``.
     settings : ExactSettings, optional
     start : (n, 3) float, optional
-        Start positions (model units), e.g. the Kangaroo result; the untouched mesh by default.
+        Start positions (model units), e.g. the Kangaroo result; the solve
+        then runs on ``mesh`` alone, from them and their pleated copy.
     progress : callable, optional
-        ``progress(i, total)`` after every accepted step.
+        ``progress(level, levels)`` after each level but the final projection.
 
     Returns
     -------
@@ -983,15 +1140,24 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         raise InputError("the surface weight is set but no target surface was given; give a surface or weight 0")
     clock = time.perf_counter()
     scale = _Scale(np.concatenate([c.points for c in curves]))
-    rest = scale(mesh.vertices, inverse=True)
-    x = rest.copy() if start is None else scale(_checked_start(start, mesh), inverse=True)
-    starts = [x] + ([pleated_start(mesh, x, settings.pleat)] if settings.pleat > 0 else [])
     scaled_curves = [CreaseCurve(scale(c.points, inverse=True), closed=c.closed, name=c.name) for c in curves]
-    constraints = Constraints(mesh, x)
-    signs = fold_senses(mesh, starts[-1])
-    objective = Objective(mesh, scaled_curves, rest, settings, surface, scale, signs)
-    solver = _Solver(np.asarray(mesh.faces), constraints, objective, settings, progress, clock)
-    x, converged = solver.run(starts)
+    levels = [mesh]
+    if start is None:
+        levels = [strip_mesh(curves, d) for d in division_levels(mesh.divisions, settings.coarsest)[:-1]] + levels
+    first = levels[0]
+    x = scale(first.vertices, inverse=True) if start is None else scale(_checked_start(start, mesh), inverse=True)
+    starts = [x] + ([pleated_start(first, x, settings.pleat)] if settings.pleat > 0 else [])
+    progress = progress or (lambda i, total: None)
+    solver = _Solver(settings, clock)
+    solver.use(_problem(first, scaled_curves, scale, x, settings, surface, starts[-1]))
+    x, mu = solver.best_of(starts, settings.damping)
+    progress(1, len(levels))
+    for level, (coarse, fine) in enumerate(zip(levels[:-1], levels[1:])):
+        x = prolong(x, coarse, fine)
+        solver.use(_problem(fine, scaled_curves, scale, x, settings, surface, x))
+        x, mu = solver.best_of([x], mu, _PATIENCE)
+        progress(level + 2, len(levels))
+    x, converged = solver.polish(x)
     folded = scale(x)
     flat = counter_clockwise(lay_out_faces(folded, mesh.faces, layout_face(mesh, folded)), mesh.faces)
     return ExactResult(
@@ -1048,7 +1214,10 @@ def _checked_start(start, mesh):
 
 
 def crease_report(folded, mesh, curves, diagonal):
-    """Per design curve: max and rms distance of its vertices to the curve / ``diagonal``, worst first.
+    """Per design curve: max and rms distance of its crease polyline to the curve / ``diagonal``, worst first.
+
+    Measured, as :func:`compas_curvefold.metrics.crease_deviation`, at the
+    vertices and at points spread along the edges (:func:`~compas_curvefold.metrics.edge_samples`).
 
     Parameters
     ----------
@@ -1065,9 +1234,11 @@ def crease_report(folded, mesh, curves, diagonal):
     list of dict
         ``curve``, ``name``, ``deviation_max``, ``deviation_rms``.
     """
-    curve_of = mesh.vertex_curve
-    foot, _ = CurveSet(curves).closest(folded, curve_of)
-    distance = np.linalg.norm(folded - foot, axis=1) / diagonal
+    edges, edge_curve = mesh.curve_edges()
+    points = edge_samples(folded, edges)
+    curve_of = np.concatenate([mesh.vertex_curve[np.unique(edges)], np.repeat(edge_curve, EDGE_SAMPLES - 1)])
+    foot, _ = CurveSet(curves).closest(points, curve_of)
+    distance = np.linalg.norm(points - foot, axis=1) / diagonal
     per_max = np.zeros(len(curves))
     np.maximum.at(per_max, curve_of, distance)
     per_rms = np.sqrt(np.bincount(curve_of, weights=distance**2, minlength=len(curves)) / np.bincount(curve_of))

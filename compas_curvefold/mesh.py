@@ -58,6 +58,11 @@ class StripMesh:
         return np.arange(self.n_curves * self.n_per_curve).reshape(self.n_curves, self.n_per_curve)
 
     @property
+    def divisions(self):
+        """Segments along every curve."""
+        return self.n_per_curve if self.closed else self.n_per_curve - 1
+
+    @property
     def vertex_curve(self):
         """(n,) int: the curve each vertex lies on."""
         return np.repeat(np.arange(self.n_curves), self.n_per_curve)

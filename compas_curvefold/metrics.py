@@ -45,6 +45,8 @@ LIMITS = {
         "flatness_max": ("<=", 1e-12),
         "flat_overlaps": ("==", 0),
         "crease_deviation_max": ("<=", 0.03),
+        "crease_deviation_rms": ("<=", 0.01),
+        "design_coverage_max": ("<=", 0.03),
         "assignment_errors": ("==", 0),
         "flat_clockwise_faces": ("==", 0),
     },
@@ -57,6 +59,8 @@ _PASSES = {
 }
 _NEGATION = {">=": "<", "<=": ">", "==": "!="}
 
+# Sub-segments per crease edge at which crease deviation is measured.
+EDGE_SAMPLES = 4
 # A computed fold angle smaller than this (degrees) carries no trustworthy sign.
 _SIGN_THRESHOLD = 1e-4
 _TINY = 1e-300
@@ -551,13 +555,38 @@ def distance_to_polylines(points, polylines, candidates=8):
     return best
 
 
+def edge_samples(points, edges, per_edge=EDGE_SAMPLES):
+    """Points spread evenly along edges: both ends and ``per_edge - 1`` points between, each vertex once.
+
+    Sampling the edges, not only their ends, measures a long straight edge
+    that cuts across a bend of its design curve.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    edges : (e, 2) int
+    per_edge : int
+        Sub-segments per edge.
+
+    Returns
+    -------
+    (v + e (per_edge - 1), 3) float
+        The edges' distinct vertices, then the points between.
+    """
+    edges = np.asarray(edges, dtype=int).reshape(-1, 2)
+    t = np.arange(1, per_edge) / per_edge
+    start, end = points[edges[:, 0]], points[edges[:, 1]]
+    between = start[:, None, :] + t[None, :, None] * (end - start)[:, None, :]
+    return np.concatenate([points[np.unique(edges)], between.reshape(-1, points.shape[1])])
+
+
 def crease_deviation(points, design_polylines, diagonal):
-    """Distance of crease vertices to the nearest design polyline, relative to ``diagonal``.
+    """Distance of points along the result's creases to the nearest design polyline, relative to ``diagonal``.
 
     Parameters
     ----------
     points : (m, 3) float
-        Crease vertex positions of the result.
+        Points of the result's crease polylines (:func:`edge_samples`).
     design_polylines : sequence of (k, 3) float
         The design crease curves as polylines.
     diagonal : float
@@ -684,7 +713,7 @@ def _fidelity(result):
     design = _closed_polylines(result.design_curves, result.closed)
     diagonal = _bbox_diagonal(np.concatenate(design))
     folded = _as3d(result.folded)
-    deviation_max, deviation_rms = crease_deviation(folded[np.unique(crease_edges)], design, diagonal)
+    deviation_max, deviation_rms = crease_deviation(edge_samples(folded, crease_edges), design, diagonal)
     return {
         "crease_deviation_max": deviation_max,
         "crease_deviation_rms": deviation_rms,
@@ -788,6 +817,7 @@ __all__ = [
     "clockwise_faces",
     "corner_angle_sums",
     "crease_deviation",
+    "edge_samples",
     "design_coverage",
     "distance_to_polylines",
     "edge_faces_for",

@@ -20,11 +20,12 @@ faces run counter-clockwise (the FOLD convention).
 """
 
 import time
-from collections import deque
 from dataclasses import asdict
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import breadth_first_order
 
 from compas_curvefold import goals
 from compas_curvefold.curves import CreaseCurve
@@ -158,10 +159,11 @@ def lay_out_faces(points, faces, start=0):
     Every edge and diagonal from ``u`` or ``v`` so keeps its folded length to
     round-off; the placement runs in extended precision (``np.longdouble``
     where the platform has it), so the round-off of the edge directions does
-    not pile up from face to face.  Each vertex is placed once, the first
-    time it is reached (breadth first): faces along the spanning tree keep
-    their folded shape; the others absorb the folded mesh's angle defect,
-    which a central start spreads evenly.
+    not pile up from face to face.  Each vertex is placed once, by the first
+    face that reaches it in breadth-first order: faces along the spanning
+    tree keep their folded shape; the others absorb the folded mesh's angle
+    defect, which a central start spreads evenly.  The faces at one
+    breadth-first depth are placed together.
 
     Parameters
     ----------
@@ -179,52 +181,85 @@ def lay_out_faces(points, faces, start=0):
     """
     points = np.asarray(points, dtype=float)
     faces = np.asarray(faces)
-    normals = face_normals(points, faces)
+    normals = face_normals(points, faces).astype(np.longdouble)
     exact = points.astype(np.longdouble)
-    edges, edge_faces = edges_from_faces(faces)
-    neighbours = [[] for _ in range(len(faces))]
-    for (a, b), (left, right) in zip(edges.tolist(), edge_faces.tolist()):
-        if right >= 0:
-            neighbours[left].append((right, a, b))
-            neighbours[right].append((left, b, a))
+    order, parent, u, v = _spanning_tree(faces, start)
+    depth = np.zeros(len(faces), dtype=int)
+    for face in order[1:].tolist():
+        depth[face] = depth[parent[face]] + 1
+    rank = np.empty(len(faces), dtype=int)
+    rank[order] = np.arange(len(order))
+    corner_face = np.repeat(np.arange(len(faces)), faces.shape[1])
+    corner_vertex = faces.ravel()
+    first = np.full(len(points), len(faces))
+    np.minimum.at(first, corner_vertex, rank[corner_face])
+    placing = (first[corner_vertex] == rank[corner_face]) & (corner_face != start)
+    placing &= first[corner_vertex] < len(faces)
+    face_of, vertex_of = corner_face[placing], corner_vertex[placing]
+    by_depth = np.argsort(depth[face_of], kind="stable")
+    face_of, vertex_of = face_of[by_depth], vertex_of[by_depth]
+    bounds = np.searchsorted(depth[face_of], np.arange(depth.max() + 2))
     flat = np.full((len(points), 2), np.nan, dtype=np.longdouble)
     flat[faces[start]] = planar_frames(points, faces[start : start + 1])[0]
-    placed = np.zeros(len(points), dtype=bool)
-    placed[faces[start]] = True
-    seen = np.zeros(len(faces), dtype=bool)
-    seen[start] = True
-    queue = deque([start])
-    while queue:
-        for g, u, v in neighbours[queue.popleft()]:
-            if seen[g]:
-                continue
-            seen[g] = True
-            queue.append(g)
-            open_corners = faces[g][~placed[faces[g]]]
-            if len(open_corners):
-                flat[open_corners] = _apexes(exact, flat, u, v, open_corners, normals[g])
-                placed[open_corners] = True
+    for lo, hi in zip(bounds[:-1], bounds[1:]):
+        if hi > lo:
+            g, w = face_of[lo:hi], vertex_of[lo:hi]
+            flat[w] = _apexes(exact, flat, u[g], v[g], w, normals[g])
     return flat.astype(float)
 
 
-def _apexes(points, flat, u, v, corners, normal):
-    """Flat positions (m, 2) of the vertices ``corners`` (m,) of a face, as apexes over its placed edge ``u v``.
+def _spanning_tree(faces, start):
+    """Breadth-first order of the faces from ``start``, each face's parent and the edge u -> v it is reached over.
 
-    A corner ``w`` lies at ``foot`` along and ``height`` off the edge, as in 3D
+    Returns
+    -------
+    order : (r,) int
+        The faces reachable from ``start``, breadth first.
+    parent : (f,) int
+        The face each was reached from (-9999 for ``start`` and faces not reached).
+    u, v : (f,) int
+        The shared edge, oriented as it runs in the parent face.
+    """
+    edges, edge_faces = edges_from_faces(faces)
+    inner = edge_faces[:, 1] >= 0
+    left, right = edge_faces[inner].T
+    a, b = edges[inner].T
+    f = len(faces)
+    graph = sp.csr_matrix((np.ones(2 * len(left)), (np.r_[left, right], np.r_[right, left])), shape=(f, f))
+    order, parent = breadth_first_order(graph, start, directed=False, return_predecessors=True)
+    u, v = np.zeros(f, dtype=int), np.zeros(f, dtype=int)
+    from_left = parent[right] == left
+    from_right = parent[left] == right
+    u[right[from_left]], v[right[from_left]] = a[from_left], b[from_left]
+    u[left[from_right]], v[left[from_right]] = b[from_right], a[from_right]
+    return order, parent, u, v
+
+
+def _apexes(points, flat, u, v, corners, normal):
+    """Flat positions (m, 2) of vertices ``corners`` (m,), each the apex of a triangle over its placed edge u -> v.
+
+    A corner ``w`` lies at ``foot`` along and ``height`` off its edge, as in 3D
     (``foot = (w - u) . e / |e|``, ``height = |(w - u) x e| / |e|``,
     ``e = v - u``), to the left of ``u -> v`` when the triangle ``u v w``
-    runs counter-clockwise about the face's ``normal`` (3,).
+    runs counter-clockwise about its face's ``normal`` (m, 3).
     """
     e = points[v] - points[u]
-    length = np.sqrt(e @ e)
+    length = np.sqrt(np.einsum("ij,ij->i", e, e))
     w = points[corners] - points[u]
-    foot = w @ e / length
-    cross = np.cross(e, w)
+    foot = np.einsum("ij,ij->i", w, e) / length
+    cross = np.stack(
+        [
+            e[:, 1] * w[:, 2] - e[:, 2] * w[:, 1],
+            e[:, 2] * w[:, 0] - e[:, 0] * w[:, 2],
+            e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0],
+        ],
+        axis=1,
+    )
     height = np.sqrt(np.einsum("ij,ij->i", cross, cross)) / length
-    height = np.where(cross @ normal < 0, -height, height)
+    height = np.where(np.einsum("ij,ij->i", cross, normal) < 0, -height, height)
     along = flat[v] - flat[u]
-    along /= np.sqrt(along @ along)
-    left = np.array([-along[1], along[0]])
+    along /= np.sqrt(np.einsum("ij,ij->i", along, along))[:, None]
+    left = np.stack([-along[:, 1], along[:, 0]], axis=1)
     return flat[u] + foot[:, None] * along + height[:, None] * left
 
 

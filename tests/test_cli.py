@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import rhino3dm
 
+from compas_curvefold.cases import REFERENCE
 from compas_curvefold.cases import case_model
 from compas_curvefold.cases import write_case_3dm
 from compas_curvefold.cli import main
@@ -45,7 +46,8 @@ def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
         "seconds",
     ):
         assert key in report
-    assert report["vertices"] == 7 * 9
+    curves = len(case_model(REFERENCE).curves)
+    assert report["mode"] == "exact" and report["vertices"] == curves * 9
     assert "max angle defect" in capsys.readouterr().out
 
 
@@ -61,10 +63,14 @@ def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys
 
 
 def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
-    assert main(["run", str(case_file), "--out", str(tmp_path / "o"), "--divisions", "6", "--iterations", "50"]) == 0
+    args = ["--divisions", "6", "--iterations", "50"]
+    assert main(["run", str(case_file), "--out", str(tmp_path / "o"), *args, "--mode", "kangaroo"]) == 0
     out = capsys.readouterr().out
     assert "NurbsSurface on layer 'surface'" in out
     assert "develop" in out and "iterations" in out
+    assert main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]) == 0
+    out = capsys.readouterr().out
+    assert "mode exact" in out and "exact" in out and "levels" in out
 
 
 def curve(points, closed=False):
@@ -203,7 +209,8 @@ def test_case_models_from_files_match_the_analytic_ones(case_file):
 
 def test_sheets_split_the_pattern_and_say_so_in_the_report(tmp_path):
     out = tmp_path / "sheets"
-    assert main(["demo", "--out", str(out), *FAST, "--scale", "1:4", "--sheet", "297x210"]) == 0
+    sheets = ["--scale", "1:4", "--sheet", "297x210"]
+    assert main(["demo", "--case", "hypar-waves", "--out", str(out), *FAST, *sheets]) == 0
     report = json.loads((out / "report.json").read_text())
     assert report["scale"] == 0.25
     assert report["sheets"]["sheets"] >= 2

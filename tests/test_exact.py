@@ -23,6 +23,7 @@ from compas_curvefold.exact import ExactSettings
 from compas_curvefold.exact import Objective
 from compas_curvefold.exact import corner_sines
 from compas_curvefold.exact import crease_hinges
+from compas_curvefold.exact import crease_report
 from compas_curvefold.exact import develop_exact
 from compas_curvefold.exact import dihedral_angles
 from compas_curvefold.exact import fold_senses
@@ -136,8 +137,10 @@ def test_layout_of_a_ring_starts_opposite_its_longest_rulings(solved):
     columns = mesh.rows.shape[1]
     assert face // columns == central_face(mesh) // columns
     shortest = np.linalg.norm(x[mesh.rows[1:]] - x[mesh.rows[:-1]], axis=2).min(axis=0)
-    seam = (face % columns + columns // 2) % columns
-    assert shortest[seam] >= np.median(shortest)
+    seam = (face % columns + columns // 2 + np.arange(-1, 3)) % columns
+    others = (np.arange(columns)[:, None] + np.arange(-1, 3)[None, :]) % columns
+    assert shortest[seam].min() == shortest[others].min(axis=1).max()
+    assert shortest[seam].min() > shortest.min() or np.ptp(shortest) == 0
     flat_mesh, _, _ = case_mesh("saddle-bump-arcs", 6)
     assert layout_face(flat_mesh, flat_mesh.vertices) == central_face(flat_mesh)
 
@@ -249,9 +252,16 @@ def test_fold_bound_keeps_the_creases_folding():
     assert metrics.edge_length_drift(result.mesh.vertices, result.flat, mesh.edges).max() <= 1e-12
 
 
+def _untouched_worst(mesh, curves):
+    """Largest deviation of the untouched mesh: its crease chords' own sag from the design curves."""
+    points = np.concatenate([c.points for c in curves])
+    diagonal = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+    return max(entry["deviation_max"] for entry in crease_report(mesh.vertices, mesh, curves, diagonal))
+
+
 def test_developable_target_keeps_the_creases_in_place(solved):
-    _, _, result = solved["cylinder-waves"]
-    assert max(entry["deviation_max"] for entry in result.crease_report) <= 1e-3
+    mesh, curves, result = solved["cylinder-waves"]
+    assert max(entry["deviation_max"] for entry in result.crease_report) <= _untouched_worst(mesh, curves)
 
 
 def test_crease_report_matches_the_harness(solved):
@@ -261,7 +271,8 @@ def test_crease_report_matches_the_harness(solved):
     assert [entry["deviation_max"] for entry in report] == sorted((e["deviation_max"] for e in report), reverse=True)
     design = [c.points for c in curves]
     diagonal = float(np.linalg.norm(np.ptp(np.concatenate(design), axis=0)))
-    worst, rms = metrics.crease_deviation(result.mesh.vertices, design, diagonal)
+    samples = metrics.edge_samples(result.mesh.vertices, mesh.curve_edges()[0])
+    worst, rms = metrics.crease_deviation(samples, design, diagonal)
     assert worst <= report[0]["deviation_max"] + 1e-12
     assert all(0 <= e["deviation_rms"] <= e["deviation_max"] for e in report)
     assert rms <= max(e["deviation_rms"] for e in report) + 1e-12
@@ -303,30 +314,36 @@ def test_surface_weight_needs_a_surface():
 
 
 @pytest.mark.parametrize(
-    "name, fold, rms, worst",
-    [("cylinder-waves", 0.0, 1e-3, 1e-3), ("bump-rings", 0.0, 0.01, 0.03), ("saddle-bump-arcs", 1.0, 0.01, 0.03)],
+    "name, worst",
+    [
+        (cases.REFERENCE, 0.03),
+        ("cylinder-waves", 1e-3),
+        ("bump-rings", 0.03),
+        ("bump-arcs", 0.03),
+        ("saddle-bump-arcs", 0.03),
+    ],
 )
-def test_built_in_cases_meet_the_exact_limits(name, fold, rms, worst):
-    settings = ExactSettings(fold=fold)
-    result = pipeline.fold(cases.case_model(name), divisions=16, mode="exact", exact_settings=settings)
+def test_built_in_cases_meet_the_exact_limits_at_the_default_divisions(name, worst):
+    result = pipeline.fold(cases.case_model(name), divisions=32, mode="exact")
     report = result.report
     assert report["converged"] is True
     assert metrics.check_limits(report, "exact") == []
-    assert report["crease_deviation_rms"] <= rms and report["crease_deviation_max"] <= worst
+    assert report["crease_deviation_max"] <= worst
 
 
-def test_reference_case_meets_the_exact_limits_at_the_default_divisions():
-    result = pipeline.fold(cases.case_model("hypar-waves"), divisions=32, mode="exact")
+def test_waves_on_the_hypar_cannot_stay_on_their_curves():
+    """Their in-sheet curvature changes sign where the hypar bends them out of the sheet: exact mode says so."""
+    result = pipeline.fold(cases.case_model("hypar-waves"), divisions=16, mode="exact")
     report = result.report
     assert report["converged"] is True
-    failures = [f for f in metrics.check_limits(report, "exact") if not f.startswith("crease_deviation_max")]
-    assert failures == []
-    assert report["crease_deviation_rms"] <= 0.02
+    failures = metrics.check_limits(report, "exact")
+    assert failures and all(f.startswith(("crease_deviation", "design_coverage")) for f in failures)
+    assert report["crease_report"][0]["deviation_max"] == pytest.approx(report["crease_deviation_max"], rel=1e-6)
 
 
 def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
     surface, crease_pattern = CASES["cylinder-waves"]()
-    result = pipeline.fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=6, mode="exact")
+    result = pipeline.fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=24, mode="exact")
     report = result.report
     assert report["mode"] == "exact" and report["converged"] is True
     assert metrics.check_limits(report, "exact") == []

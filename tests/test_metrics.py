@@ -436,9 +436,17 @@ def test_measure_exact_strips_pass_exact_limits():
         assert report["flat_overlaps"] == 0 and report["flat_clockwise_faces"] == 0
         assert report["assignment_errors"] == 0
         assert report["fold_angle_error_max"] < 1e-9
-        assert report["crease_deviation_max"] < 1e-14
+        design = result.design_curves
+        diagonal = float(np.linalg.norm(np.ptp(np.concatenate(design), axis=0)))
+        crease_vertices = np.unique(result.edges[result.edge_curve >= 0])
+        assert metrics.crease_deviation(result.folded[crease_vertices], design, diagonal)[0] < 1e-14
         assert metrics.check_limits(report, "exact") == []
         assert report["vertices"] == len(result.folded) and report["faces"] == len(result.faces)
+    # Between its vertices a crease edge is a chord of its design curve: the sampled deviation is the chords' sag.
+    report = metrics.measure(cylinder_result())
+    sag = 1.0 - math.cos(1.6 / 8 / 2)
+    diagonal = float(np.linalg.norm(np.ptp(np.concatenate(cylinder_strip()[3]), axis=0)))
+    assert report["crease_deviation_max"] == pytest.approx(sag / diagonal, rel=1e-3)
 
 
 def test_measure_report_is_plain_json():
