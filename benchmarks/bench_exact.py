@@ -3,12 +3,12 @@
 Run ``python benchmarks/bench_exact.py`` (``--help`` for sizes).  It prints
 
 * the exact solve on the reference case (``cases.REFERENCE``: the hypar with
-  6 concentric arcs, 32 divisions) and, each in a fresh process so that its
-  peak memory is its own, on the same design at growing divisions and on a
-  large case (25 arcs x 4096 divisions, about 100k vertices, by default):
-  vertices, seconds, levels and iterations, the developability figures, the
-  worst crease deviation and the process's maximum resident set, with the
-  seconds per vertex as a ratio to the reference run;
+  6 concentric arcs, 32 divisions), on the same design at growing divisions
+  up to a large case (6 arcs x 20480 divisions, 123k vertices, by default)
+  and with 25 arcs, each in a fresh process so that its peak memory is its
+  own: vertices, seconds, levels and iterations, the developability
+  figures, the drift, the worst crease deviation and the process's maximum
+  resident set, with the seconds per vertex as a ratio to the reference run;
 * the time each solver needs to bring the developability residual -- the
   larger of ``metrics`` planarity max and angle-defect max -- below 1e-4,
   1e-8 and 1e-10 on the reference strip mesh: exact mode, the Kangaroo mirror
@@ -166,7 +166,7 @@ import numpy as np
 sys.path.insert(0, {here!r})
 from bench_exact import hypar_arcs
 from compas_curvefold.exact import develop_exact
-from compas_curvefold.metrics import angle_defects, face_planarity
+from compas_curvefold.metrics import angle_defects, edge_length_drift, face_planarity
 mesh, curves, surface = hypar_arcs({count}, {divisions})
 clock = time.perf_counter()
 result = develop_exact(mesh, curves, surface)
@@ -174,7 +174,8 @@ seconds = time.perf_counter() - clock
 x = result.mesh.vertices
 print(len(x), seconds, len(set(result.history["divisions"])), result.iterations, int(result.converged),
       face_planarity(x, mesh.faces).max(), np.nanmax(angle_defects(x, mesh.faces)),
-      max(e["deviation_max"] for e in result.crease_report), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+      max(e["deviation_max"] for e in result.crease_report), edge_length_drift(x, result.flat, mesh.edges).max(),
+      resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
 """
 
 
@@ -183,7 +184,18 @@ def timed_solve(count, divisions):
     here = os.path.dirname(os.path.abspath(__file__))
     script = SIZE_SCRIPT.format(here=here, count=count, divisions=divisions)
     output = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True).stdout
-    keys = ("vertices", "seconds", "levels", "iterations", "converged", "planarity", "defect", "deviation", "rss")
+    keys = (
+        "vertices",
+        "seconds",
+        "levels",
+        "iterations",
+        "converged",
+        "planarity",
+        "defect",
+        "deviation",
+        "drift",
+        "rss",
+    )
     return dict(zip(keys, (float(v) for v in output.split())))
 
 
@@ -191,9 +203,9 @@ def size_table(sizes):
     """Seconds and memory of the exact solve against mesh size, per vertex as a ratio to the first size."""
     print(
         "\n| arcs x divisions | vertices | seconds | s / vertex (ratio) | levels | iterations | planarity "
-        "| angle defect | crease max | max RSS |"
+        "| angle defect | drift | crease max | max RSS |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     base = None
     for count, divisions in sizes:
         row = timed_solve(count, divisions)
@@ -202,7 +214,7 @@ def size_table(sizes):
         print(
             f"| {count} x {divisions} | {row['vertices']:.0f} | {row['seconds']:.2f} | {per_vertex / base:.2f} "
             f"| {row['levels']:.0f} | {row['iterations']:.0f} | {row['planarity']:.1e} | {row['defect']:.1e} "
-            f"| {100 * row['deviation']:.2f} % | {row['rss']:.0f} MiB |"
+            f"| {row['drift']:.1e} | {100 * row['deviation']:.2f} % | {row['rss']:.0f} MiB |"
             + ("" if row["converged"] else " (not converged)")
         )
 
@@ -276,15 +288,15 @@ def plot(traces, path, vertices):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--large-curves", type=int, default=25, help="arcs of the large case")
-    parser.add_argument("--large-divisions", type=int, default=4096, help="divisions of the large case")
+    parser.add_argument("--large-curves", type=int, default=6, help="arcs of the large case")
+    parser.add_argument("--large-divisions", type=int, default=20480, help="divisions of the large case")
     parser.add_argument("--skip-large", action="store_true", help="leave out the sizes above 10k vertices")
     parser.add_argument("--skip-cases", action="store_true", help="leave out the table of built-in cases")
     args = parser.parse_args()
     reference = len(cases.case_model(cases.REFERENCE).curves)
-    sizes = [(reference, d) for d in (32, 128, 512, 2048)]
+    sizes = [(reference, d) for d in (32, 128, 512, 2048)] + [(25, 32), (25, 128)]
     if not args.skip_large:
-        sizes += [(reference, 16384), (args.large_curves, args.large_divisions)]
+        sizes += [(reference, 8192), (args.large_curves, args.large_divisions)]
     size_table(sizes)
     comparison(reference, 32)
     if not args.skip_cases:

@@ -90,7 +90,9 @@ def _build_parser():
             "--mode", default="exact", help="exact (exactly developable, default) or kangaroo (the paper's goals)"
         )
         p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
-        p.add_argument("--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations")
+        p.add_argument(
+            "--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations (kangaroo mode)"
+        )
         p.add_argument("--scale", type=_scale, default=1.0, help="model scale of the drawings, e.g. 1:20 (default 1:1)")
         p.add_argument(
             "--sheet", type=_sheet, default=None, help="split the pattern onto sheets of WxH mm, e.g. 600x400"

@@ -11,15 +11,25 @@ Goals, as in the paper's Grasshopper definition (its Figure 2):
   outer ring for closed creases, which removes the free spin).
 
 Planarize starts low and slides up (a geometric :class:`~compas_curvefold.solver.Ramp`),
-then the solve goes on at full strength; the sum of sector angles at every
-interior vertex is recorded each iteration so it can be watched approaching
-2 pi.
+then the solve goes on at full strength.  The paper does not run this solve
+to convergence: it watches the sum of sector angles at every interior vertex
+approach 2 pi and stops.  Here the largest angle defect and face planarity
+are recorded as the solve goes, and their sum scores each recorded state;
+the best-scored state is the result.  A planar degenerate quad satisfies
+Planarize too, so at full strength the solve can find it cheaper to slide
+crease vertices together until quads collapse into triangles and rulings
+cross (creases running along asymptotic directions of a doubly curved
+surface invite this), after which the angle defects jump and the momentum
+solver can diverge.  A state with a crossed quad scores infinitely badly,
+and the solve stops there, or once the score has grown tenfold past the
+best, and returns the best state before it.
 """
 
 import time
 from dataclasses import asdict
 from dataclasses import dataclass
 from dataclasses import replace
+from typing import Optional
 
 import numpy as np
 
@@ -28,6 +38,7 @@ from compas_curvefold.curves import CurveSet
 from compas_curvefold.errors import InputError
 from compas_curvefold.metrics import boundary_vertices
 from compas_curvefold.metrics import corner_angle_sums
+from compas_curvefold.metrics import face_normals
 from compas_curvefold.metrics import face_planarity
 from compas_curvefold.solver import KangarooSolver
 from compas_curvefold.solver import Ramp
@@ -101,9 +112,16 @@ class DevelopResult:
         The settings used, defaults resolved.
     history : dict
         Per-iteration ``iteration``, ``movement``, ``max_move``, ``residual:<Goal>``,
-        ``angle_defect_max`` and ``planarity_max`` (DESIGN.md §4 definitions).
+        ``angle_defect_max`` and ``planarity_max`` (DESIGN.md §4 definitions)
+        and ``crossed_quads`` (:func:`crossed_quads`).
     iterations : int
+        Iterations run (fewer than ``settings.iterations`` when the solve
+        stopped at a degenerating state).
     seconds : float
+    kept_iteration : int or None
+        The iteration whose state ``mesh`` holds (the best-scored, see the
+        module docstring); None when no recorded state was free of crossed
+        quads and ``mesh`` holds the last one.
     """
 
     mesh: object
@@ -111,6 +129,7 @@ class DevelopResult:
     iterations: int
     seconds: float
     settings: DevelopSettings
+    kept_iteration: Optional[int] = None
 
 
 def generation_goals(mesh, curves, settings):
@@ -131,16 +150,52 @@ def generation_goals(mesh, curves, settings):
     return [planarize, on_curve, equal, anchor]
 
 
+def crossed_quads(x, faces):
+    """How many faces are not convex about their Newell normal: rulings crossed, or a corner folded back.
+
+    Parameters
+    ----------
+    x : (n, 3) float
+    faces : (f, k) int
+
+    Returns
+    -------
+    int
+        Faces with a corner that turns against the others (or not at all).
+    """
+    corners = x[faces]
+    edges = np.roll(corners, -1, axis=1) - corners
+    turns = np.cross(edges, np.roll(edges, -1, axis=1))
+    normal = face_normals(x, faces)
+    return int(np.count_nonzero(np.any(np.einsum("fkj,fj->fk", turns, normal) <= 0.0, axis=1)))
+
+
 def developability_monitor(faces, n):
-    """A solver monitor recording the largest angle defect and face planarity."""
+    """A solver monitor recording the largest angle defect and face planarity, and the crossed quads."""
     interior = ~boundary_vertices(faces, n)
 
     def monitor(x):
         sums = corner_angle_sums(x, faces)[interior]
         defect = float(np.abs(sums - 2 * np.pi).max()) if sums.size else 0.0
-        return {"angle_defect_max": defect, "planarity_max": float(face_planarity(x, faces).max())}
+        return {
+            "angle_defect_max": defect,
+            "planarity_max": float(face_planarity(x, faces).max()),
+            "crossed_quads": crossed_quads(x, faces),
+        }
 
     return monitor
+
+
+def developability_score(figures):
+    """Score of a recorded state, lower is better: largest face planarity plus largest angle defect.
+
+    Both are dimensionless (a distance over a face's diagonal, radians) and
+    vanish together on a developable mesh.  A state with crossed quads is
+    degenerate whatever its figures: infinite score.
+    """
+    if figures["crossed_quads"]:
+        return np.inf
+    return figures["planarity_max"] + figures["angle_defect_max"]
 
 
 def develop(mesh, curves, settings=None, progress=None):
@@ -171,6 +226,15 @@ def develop(mesh, curves, settings=None, progress=None):
     ramp = Ramp(goal_list[0], settings.planarize_start, settings.planarize_end, ramp_length)
     record_every = max(iterations // 200, 1)
     monitor = developability_monitor(mesh.faces, len(mesh.vertices))
-    solved = run(solver, iterations, [ramp], monitor=monitor, record_every=record_every, progress=progress)
+    solved = run(
+        solver,
+        iterations,
+        [ramp],
+        monitor=monitor,
+        record_every=record_every,
+        progress=progress,
+        score=developability_score,
+    )
     seconds = time.perf_counter() - start
-    return DevelopResult(mesh.with_vertices(solved.x), solved.history, iterations, seconds, settings)
+    folded = mesh.with_vertices(solved.x)
+    return DevelopResult(folded, solved.history, solved.iterations, seconds, settings, solved.kept)

@@ -88,6 +88,8 @@ _TINY = 1e-300
 _POLISH_DAMPING = 1e-18
 # The final projection goes on while its residual falls, down to this.
 _ROUND_OFF = 1e-15
+# Accepted projection steps that must halve the residual between them, or the projection gives up.
+_STALL = 10
 # Rejected SQP steps in a row after which a level refined from a coarser one stops (it starts near its optimum).
 _PATIENCE = 3
 # Smallest regularisation factorised by a projection step; smaller ones are reached by iterative refinement.
@@ -914,13 +916,18 @@ class _Solver:
     def project(self, x, tol, limit, phase=None):
         """Levenberg-Marquardt on the constraints until max |c| <= tol (or ``limit`` tries).
 
+        It also stops when ``_STALL`` accepted steps in a row have not
+        halved the residual: such a start is stuck far from the constraints.
         Returns the positions and their largest scaled residual; records
         every accepted step when ``phase`` is given.
         """
         c, A = self.constraints(x)
         damping = 1e-12
         tries = 0
+        norms = [np.linalg.norm(c)]
         while np.abs(c).max(initial=0.0) > tol and tries < limit:
+            if len(norms) > _STALL and norms[-1] > 0.5 * norms[-1 - _STALL]:
+                break
             tries += 1
             dx = projection_step(A, c, damping).reshape(-1, 3)
             trial = x + dx
@@ -930,6 +937,7 @@ class _Solver:
                 continue
             x, damping = trial, max(damping / 10.0, 1e-15)
             c, A = self.constraints(x)
+            norms.append(np.linalg.norm(c))
             if phase is not None:
                 self.iterations += 1
                 self.record(phase, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), damping)
@@ -998,7 +1006,10 @@ class _Solver:
 
         Going on to round-off once the tolerances hold costs a step or two
         (the convergence is quadratic) and keeps the face-by-face layout's
-        edge-length drift at round-off too.  A step that does not lower the
+        edge-length drift at round-off too; where the constraints are
+        nearly dependent (a crease whose fold angle passes through zero) the
+        convergence is linear, and once the tolerances hold the projection
+        stops after ``_STALL`` steps in a row that do not halve the residual.  A step that does not lower the
         residual is retried once by iterative refinement on a factorisation
         with a stable damping (large meshes, whose factorisation at the
         smallest damping loses its accuracy), then with a hundredfold
@@ -1010,12 +1021,14 @@ class _Solver:
         figures = self.figures(x, c)
         damping = _POLISH_DAMPING
         refine = False
+        slow = 0
         for _ in range(int(s.max_iterations)):
             dx = projection_step(A, c, damping, refine).reshape(-1, 3)
             trial = x + dx
             c_trial, A_trial = self.constraints(trial)
             falling = bool(np.linalg.norm(c_trial) < np.linalg.norm(c))
-            if self.feasible(figures) and (np.abs(c).max() <= _ROUND_OFF or not falling):
+            slow = slow + 1 if np.linalg.norm(c_trial) > 0.5 * np.linalg.norm(c) else 0
+            if self.feasible(figures) and (np.abs(c).max() <= _ROUND_OFF or not falling or slow > _STALL):
                 break
             if not falling and not refine and damping < _STABLE_DAMPING:
                 refine = True

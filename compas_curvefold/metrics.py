@@ -521,7 +521,9 @@ def distance_to_polylines(points, polylines, candidates=8):
     The segments with the ``candidates`` nearest midpoints (cKDTree) are
     measured first; a point whose best candidate is not provably the nearest
     segment (it is farther than the next midpoint less the longest
-    half-segment) is then measured against every segment.
+    half-segment) is then measured against every segment whose midpoint
+    lies within its best distance plus the longest half-segment (a ball
+    query), which holds every segment that could be nearer.
 
     Parameters
     ----------
@@ -542,7 +544,8 @@ def distance_to_polylines(points, polylines, candidates=8):
     count = min(candidates, len(starts))
     exhaustive = count == len(starts)
     queried = count if exhaustive else count + 1
-    midpoint_distance, nearest = cKDTree(0.5 * (starts + ends)).query(points, k=queried)
+    tree = cKDTree(0.5 * (starts + ends))
+    midpoint_distance, nearest = tree.query(points, k=queried)
     midpoint_distance = np.reshape(midpoint_distance, (len(points), queried))
     nearest = np.reshape(nearest, (len(points), queried))[:, :count]
     best = _point_segment_distances(points, starts[nearest], ends[nearest]).min(axis=1)
@@ -550,8 +553,15 @@ def distance_to_polylines(points, polylines, candidates=8):
         return best
     half = 0.5 * np.linalg.norm(ends - starts, axis=1).max()
     unsure = np.flatnonzero(best > midpoint_distance[:, count] - half)
-    for chunk in np.array_split(unsure, len(unsure) * len(starts) // 1_000_000 + 1):
-        best[chunk] = _point_segment_distances(points[chunk], starts[None], ends[None]).min(axis=1, initial=np.inf)
+    if len(unsure):
+        balls = tree.query_ball_point(points[unsure], best[unsure] + half)
+        owner = np.repeat(unsure, [len(ball) for ball in balls])
+        segment = np.concatenate([np.asarray(ball, dtype=int) for ball in balls])
+        offset = points[owner] - starts[segment]
+        span = ends[segment] - starts[segment]
+        length2 = _dot(span, span)
+        t = np.clip(_dot(offset, span) / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
+        np.minimum.at(best, owner, np.linalg.norm(offset - t[:, None] * span, axis=1))
     return best
 
 

@@ -13,7 +13,10 @@ machine precision by kangaroo-py, T. Oberbichler 2022):
 :class:`Ramp` schedules (the paper starts Planarize low and slides it up);
 :func:`zombie` runs to a movement threshold -- Kangaroo's criterion, checked
 every 10th iteration: mean squared velocity below ``threshold`` -- or to a
-maximum iteration count, like Kangaroo's Zombie solver.
+maximum iteration count, like Kangaroo's Zombie solver.  Either can be
+given a score of the recorded states: it then returns the best-scored one
+and stops once the particles have clearly left it (a degenerating or
+diverging solve), as a user stops the live solver.
 """
 
 from dataclasses import dataclass
@@ -65,12 +68,16 @@ class SolveResult:
     history : dict of str -> list of float
         ``movement`` (mean squared velocity), ``max_move`` (largest step, model
         units), ``residual:<Goal>`` per goal class, and whatever the monitor adds.
+    kept : int, optional
+        The iteration whose positions ``x`` are (1-based) when a run kept its
+        best-scored state rather than its last one.
     """
 
     x: np.ndarray
     iterations: int
     converged: bool
     history: Dict[str, List[float]] = field(default_factory=dict)
+    kept: Optional[int] = None
 
 
 class KangarooSolver:
@@ -127,6 +134,37 @@ class KangarooSolver:
         return float(np.mean(np.einsum("ij,ij->i", self.v, self.v)))
 
 
+class _Best:
+    """The best-scored recorded state of a run, and whether the run has left it for good.
+
+    Parameters
+    ----------
+    score : callable or None
+        ``score(figures) -> float``, lower is better; None keeps nothing.
+    give_up : float
+        The run should stop once a score exceeds ``give_up`` times the best (or is not finite).
+    """
+
+    def __init__(self, score, give_up):
+        self.score, self.give_up = score, float(give_up)
+        self.value, self.iteration, self.x = np.inf, None, None
+
+    def offer(self, history, x, iteration):
+        """Score the state just recorded; False when the run should stop."""
+        if self.score is None:
+            return True
+        value = float(self.score({key: values[-1] for key, values in history.items()}))
+        if value < self.value:
+            self.value, self.iteration, self.x = value, iteration, x.copy()
+            return True
+        return bool(value <= self.give_up * self.value)
+
+    def result(self, solver, iterations, converged, history):
+        """A SolveResult holding the best state, or the solver's last one when nothing was kept."""
+        x = solver.x.copy() if self.x is None else self.x
+        return SolveResult(x, iterations, converged, history, self.iteration)
+
+
 def _record(history, solver, a, monitor):
     history.setdefault("movement", []).append(solver.movement())
     history.setdefault("max_move", []).append(float(np.linalg.norm(a, axis=1).max()))
@@ -144,8 +182,15 @@ def run(
     monitor: Optional[Callable] = None,
     record_every=1,
     progress: Optional[Callable] = None,
+    score: Optional[Callable] = None,
+    give_up=10.0,
 ):
     """Iterate ``iterations`` times under strength ramps (Kangaroo's live Solver, stopped by hand).
+
+    With a ``score`` the run is stopped the way a designer stops the live
+    solver: it keeps the recorded state that scored best, and ends early once
+    the score has grown past ``give_up`` times that best (the particles have
+    left it for a degenerate or diverging state) or is not finite.
 
     Parameters
     ----------
@@ -158,13 +203,22 @@ def run(
         Record the history every this many iterations (and at the last).
     progress : callable, optional
         ``progress(i, iterations)``, called every 10 % of the run.
+    score : callable, optional
+        ``score(figures) -> float``, lower is better, of the figures recorded
+        at an iteration (the history keys and their values there).
+    give_up : float
+        Factor over the best score at which a scored run stops.
 
     Returns
     -------
     SolveResult
+        ``x`` is the best-scored recorded state (``kept`` says which) with a
+        score, else the last.
     """
     history: Dict[str, List[float]] = {"iteration": []}
     tick = max(iterations // 10, 1)
+    best = _Best(score, give_up)
+    i = -1
     for i in range(iterations):
         for r in ramps:
             r.goal.strength = r.strength(i)
@@ -172,25 +226,39 @@ def run(
         if i % record_every == 0 or i == iterations - 1:
             history["iteration"].append(i + 1)
             _record(history, solver, a, monitor)
+            if not best.offer(history, solver.x, i + 1):
+                break
         if progress is not None and (i + 1) % tick == 0:
             progress(i + 1, iterations)
-    return SolveResult(solver.x.copy(), iterations, False, history)
+    return best.result(solver, i + 1, False, history)
 
 
-def zombie(solver, threshold=1e-15, max_iterations=10000, monitor=None, record_every=10, progress=None):
+def zombie(
+    solver,
+    threshold=1e-15,
+    max_iterations=10000,
+    monitor=None,
+    record_every=10,
+    progress=None,
+    score: Optional[Callable] = None,
+    give_up=10.0,
+):
     """Run to convergence like Kangaroo's Zombie solver.
 
     Stops when, at a 10th iteration, the mean squared velocity is below
     ``threshold`` (model units squared per iteration squared), or after
-    ``max_iterations``.
+    ``max_iterations``; with a ``score``, as :func:`run`, it keeps the
+    best-scored recorded state and stops once the score has grown past
+    ``give_up`` times it.
 
     Returns
     -------
     SolveResult
-        ``converged`` tells which of the two stopped it.
+        ``converged`` tells whether the movement threshold stopped it.
     """
     history: Dict[str, List[float]] = {"iteration": []}
     tick = max(max_iterations // 10, 1)
+    best = _Best(score, give_up)
     converged = False
     i = 0
     for i in range(max_iterations):
@@ -198,6 +266,8 @@ def zombie(solver, threshold=1e-15, max_iterations=10000, monitor=None, record_e
         if i % record_every == 0:
             history["iteration"].append(i + 1)
             _record(history, solver, a, monitor)
+            if not best.offer(history, solver.x, i + 1):
+                break
         if progress is not None and (i + 1) % tick == 0:
             progress(i + 1, max_iterations)
         if i % 10 == 9 and solver.movement() < threshold:
@@ -206,4 +276,5 @@ def zombie(solver, threshold=1e-15, max_iterations=10000, monitor=None, record_e
     if history["iteration"] and history["iteration"][-1] != i + 1:
         history["iteration"].append(i + 1)
         _record(history, solver, a, monitor)
-    return SolveResult(solver.x.copy(), i + 1, converged, history)
+        best.offer(history, solver.x, i + 1)
+    return best.result(solver, i + 1, converged, history)

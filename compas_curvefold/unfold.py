@@ -15,8 +15,13 @@ The solve starts from the folded mesh laid out flat triangle by triangle
 (as Kangaroo's Unroller does for a strip), so it begins open, unfolded and
 without overlaps; the Zombie solver then runs to its movement threshold,
 spreading the folded mesh's remaining angle defect over the edges.  The flat pattern
-is the result's (x, y): exactly planar.  It is mirrored if needed so that the
-faces run counter-clockwise (the FOLD convention).
+is the result's (x, y): exactly planar.  The largest relative change of an
+edge's length from the folded mesh to that pattern is recorded as the solve
+goes; the state where it is smallest is the result, and the solve stops
+once it has grown tenfold past that (on a folded mesh with nearly collapsed
+quads the solve can wander off its open start and stretch edges by far more
+than the layout did).  The pattern is mirrored if needed so that the faces
+run counter-clockwise (the FOLD convention).
 """
 
 import time
@@ -31,6 +36,7 @@ from compas_curvefold import goals
 from compas_curvefold.curves import CreaseCurve
 from compas_curvefold.curves import CurveSet
 from compas_curvefold.errors import InputError
+from compas_curvefold.metrics import edge_length_drift
 from compas_curvefold.metrics import edges_from_faces
 from compas_curvefold.metrics import face_areas_signed
 from compas_curvefold.metrics import face_normals
@@ -291,6 +297,26 @@ def unfolding_goals(folded, start, mesh, settings):
     ]
 
 
+def drift_monitor(folded, edges):
+    """A solver monitor recording ``drift_max``: the largest relative edge-length change of the (x, y) pattern.
+
+    Parameters
+    ----------
+    folded : (n, 3) float
+    edges : (e, 2) int
+    """
+
+    def monitor(x):
+        return {"drift_max": float(edge_length_drift(folded, x[:, :2], edges).max())}
+
+    return monitor
+
+
+def _drift_score(figures):
+    """Score of a recorded unfolding state, lower is better: its ``drift_max``."""
+    return figures["drift_max"]
+
+
 def central_face(mesh):
     """Index of a quad in the middle strip and column."""
     strips = mesh.n_curves - 1
@@ -332,7 +358,9 @@ def unfold(mesh, settings=None, progress=None):
         solver,
         threshold=settings.threshold * diagonal**2,
         max_iterations=int(settings.max_iterations),
+        monitor=drift_monitor(folded, mesh.edges),
         progress=progress,
+        score=_drift_score,
     )
     flat = counter_clockwise(solved.x[:, :2].copy(), mesh.faces)
     return UnfoldResult(flat, solved.history, solved.iterations, solved.converged, time.perf_counter() - clock)

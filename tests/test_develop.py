@@ -50,3 +50,23 @@ def test_default_planarize_strength_scales_with_the_divisions():
 def test_bad_settings_are_refused(field, value):
     with pytest.raises(InputError):
         DevelopSettings(**{field: value}).resolved(16).check()
+
+
+def test_a_solve_that_starts_collapsing_quads_keeps_its_last_sound_state():
+    """On arcs across a saddle Planarize at full strength slides crease vertices together; the result stops short."""
+    from compas_curvefold.develop import crossed_quads
+    from compas_curvefold.metrics import angle_defects
+    from compas_curvefold.pattern import concentric_arcs
+    from compas_curvefold.pipeline import model_from_pattern
+    from compas_curvefold.surfaces import HyparSurface
+
+    model = model_from_pattern(HyparSurface(1.0, 0.1, form="saddle"), concentric_arcs(count=6))
+    curves = prepare_creases(model.curves)
+    mesh = strip_mesh(curves, 32)
+    result = develop(mesh, curves, DevelopSettings())
+    x = result.mesh.vertices
+    assert np.all(np.isfinite(x)) and crossed_quads(x, mesh.faces) == 0
+    assert np.nanmax(angle_defects(x, mesh.faces)) < 0.05
+    assert result.kept_iteration is not None and result.kept_iteration <= result.iterations
+    kept = result.history["iteration"].index(result.kept_iteration)
+    assert result.history["crossed_quads"][kept] == 0

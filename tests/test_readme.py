@@ -13,5 +13,6 @@ def test_readme_python_example_runs(tmp_path, monkeypatch, capsys):
     for block in blocks:
         exec(compile(block, "README.md", "exec"), {})
     assert (tmp_path / "out" / "pattern.fold").exists()
-    gain, drift = (float(v) for v in capsys.readouterr().out.split())
+    gain, drift, defect, worst = (float(v) for v in capsys.readouterr().out.split())
     assert gain >= 3.0 and drift <= 0.03
+    assert defect <= 1e-10 and worst <= 0.03

@@ -61,3 +61,33 @@ def test_run_applies_ramps_and_records_a_monitor():
     assert planarize.strength == 10.0
     assert len(result.history["z2"]) == 50
     assert result.history["residual:Planarize"][-1] < 0.1 * result.history["residual:Planarize"][0]
+
+
+def test_a_scored_run_keeps_its_best_state_and_stops_once_it_has_left_it():
+    # A spring pushes the second particle out, so every recorded state differs; the scores are given.
+    x = np.array([[0.0, 0, 0], [0.2, 0, 0]])
+    g = [goals.Anchor([0], [[0.0, 0, 0]], 1e4), goals.Length([[0, 1]], [1.0], 1.0)]
+    scores = iter([5.0, 4.0, 1.0, 2.0, 8.0, 12.0] + [0.1] * 100)
+    seen = []
+
+    def monitor(y):
+        seen.append(y.copy())
+        return {"score": next(scores)}
+
+    result = run(KangarooSolver(x, g), 100, [], monitor=monitor, score=lambda f: f["score"])
+    assert result.iterations == 6 and result.kept == 3
+    assert np.array_equal(result.x, seen[2]) and not np.array_equal(result.x, seen[-1])
+
+
+def test_a_scored_zombie_stops_where_its_state_degenerates():
+    x = np.array([[0, 0, 0], [0.3, 0.2, 0], [2, 0, 0]], float)
+    g = [goals.Anchor([0, 2], x[[0, 2]], 10000), goals.Length([[0, 1], [1, 2]], [0.8, 0.8], 1.0)]
+
+    def height_score(figures):  # degenerate (infinitely bad) once the middle particle is on the line
+        return np.inf if figures["y"] <= 0.0 else 1.0 / figures["y"]
+
+    result = zombie(
+        KangarooSolver(x, g), max_iterations=5000, monitor=lambda y: {"y": float(y[1, 1])}, score=height_score
+    )
+    assert not result.converged and result.iterations < 5000
+    assert result.x[1, 1] == pytest.approx(max(result.history["y"])) and result.kept == 1
