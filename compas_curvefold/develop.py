@@ -14,15 +14,15 @@ Planarize starts low and slides up (a geometric :class:`~compas_curvefold.solver
 then the solve goes on at full strength.  The paper does not run this solve
 to convergence: it watches the sum of sector angles at every interior vertex
 approach 2 pi and stops.  Here the largest angle defect and face planarity
-are recorded as the solve goes, and their sum scores each recorded state;
-the best-scored state is the result.  A planar degenerate quad satisfies
-Planarize too, so at full strength the solve can find it cheaper to slide
-crease vertices together until quads collapse into triangles and rulings
-cross (creases running along asymptotic directions of a doubly curved
-surface invite this), after which the angle defects jump and the momentum
-solver can diverge.  A state with a crossed quad scores infinitely badly,
-and the solve stops there, or once the score has grown tenfold past the
-best, and returns the best state before it.
+are recorded as the solve goes, and their sum scores each recorded state.
+A planar degenerate quad satisfies Planarize too, so at full strength the
+solve can find it cheaper to slide crease vertices together until quads
+collapse into triangles and rulings cross (creases running along asymptotic
+directions of a doubly curved surface invite this), after which the angle
+defects jump and the momentum solver can diverge.  A state with a crossed
+quad scores infinitely badly: the solve stops there, or once the score has
+grown tenfold past the best so far, and returns the last state before it
+(a sound run returns its last state).
 """
 
 import time
@@ -119,9 +119,9 @@ class DevelopResult:
         stopped at a degenerating state).
     seconds : float
     kept_iteration : int or None
-        The iteration whose state ``mesh`` holds (the best-scored, see the
-        module docstring); None when no recorded state was free of crossed
-        quads and ``mesh`` holds the last one.
+        The iteration whose state ``mesh`` holds (the last sound one, see
+        the module docstring); None when no recorded state was free of
+        crossed quads and ``mesh`` holds the last one.
     """
 
     mesh: object

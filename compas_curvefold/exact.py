@@ -12,10 +12,11 @@ diagonal):
   2 pi, and for closed (ring) creases the holonomy of the annulus: the
   outer boundary, developed through its corner angles, turns by exactly
   2 pi and closes (two translation equations);
-* **objective** ``1/2 |r(x)|^2``: every vertex's distance to the tangent line
-  of its design curve at its foot point (re-linearised every iteration, so
-  vertices slide along their curves; the ends of open curves keep their
-  point), a weak pull back along the curve (sliding stays where it helps),
+* **objective** ``1/2 |r(x)|^2``: every crease vertex's and every crease
+  edge midpoint's distance to the tangent line of its design curve at its
+  foot point (re-linearised every iteration, so vertices slide along their
+  curves, and an edge cannot cut across a bend; the ends of open curves keep
+  their point), a weak pull back along the curve (sliding stays where it helps),
   a small fairness term (second differences of the displacement along every
   curve), a one-sided bound keeping every interior crease folded by at least
   ``fold_min`` in the sense (mountain or valley) of the pleated start (a
@@ -26,7 +27,16 @@ diagonal):
   singular point) and optionally the normal distance of the face centres
   to the target surface.
 
-The solve has three phases, each stopped by a tolerance:
+The solve runs on a hierarchy of strip meshes on the same curves, from
+``ExactSettings.coarsest`` divisions up to the mesh asked for, each level
+doubling the divisions (:func:`division_levels`): the coarsest level runs
+phases 1 and 2 from two starts, every finer level starts from the level below
+interpolated along the creases (:func:`prolong`; a developable mesh stays
+developable where the divisions double) and runs them from there, and phase 3
+runs on the finest.  The crease shape is settled on the coarse levels, where
+a step costs little; the fine levels add detail, so a 100k-vertex mesh costs
+a few factorisations of its own size.  The phases, each stopped by a
+tolerance:
 
 1. **Projection onto the constraints** from the start, and again from a
    pleated copy of it (interior creases moved alternately off the sheet by
@@ -43,13 +53,15 @@ The solve has three phases, each stopped by a tolerance:
    LU, right-hand side ``[0, -c]``) or, where they stall, projection steps,
    and accepted when the objective falls, every quad stays convex (rulings
    do not cross) and the constraints hold to ``optimise_tol``; ``mu``
-   follows the ratio of actual to predicted decrease.  It stops when the objective's relative decrease or
-   the step falls below its tolerance.
+   follows the ratio of actual to predicted decrease.  It stops when the
+   objective's relative decrease or the step falls below its tolerance (on
+   a refined level also after a few rejected steps in a row).
 3. **Final projection**: the quads' scales fixed afresh, Gauss-Newton on
    ``c`` alone with minimum-norm steps (damped only when a step does not
    lower the residual), until planarity
    and angle defects (measured as :mod:`compas_curvefold.metrics` does) and
-   the holonomy meet their tolerances and the residual stops falling.
+   the holonomy meet their tolerances and the residual stops falling (or
+   falls only slowly, where constraints are nearly dependent).
 
 With planar quads, flat vertices and (on rings) trivial holonomy the folded
 mesh is intrinsically flat, so laying it out face by face
@@ -59,7 +71,12 @@ gives its isometric flat pattern without any relaxation.
 A design whose creases lie on a doubly curved surface cannot be folded
 exactly with its creases in place (Gauss-Bonnet): the constraints move the
 creases off their curves as little as the (local) optimum allows, and
-:attr:`ExactResult.crease_report` says which creases move most.
+:attr:`ExactResult.crease_report` says which creases move most.  How far
+they must move depends on the creases' shape: at a folded crease the two
+strips' tangent planes are mirror images in the crease's osculating plane,
+so a crease bends out of the sheet only as far as it bends within it; a
+crease whose curvature in the sheet changes sign (a wave) must straighten
+out of the target near its inflections.
 """
 
 import time
@@ -175,7 +192,7 @@ class ExactSettings:
     fold_min: float = 3.0
     spacing: float = 1.0
     spacing_min: float = 0.25
-    pleat: float = 10.0
+    pleat: float = 12.0
     convexity: float = 0.05
     damping: float = 1.0
     regularisation: float = 1e-12

@@ -14,9 +14,10 @@ machine precision by kangaroo-py, T. Oberbichler 2022):
 :func:`zombie` runs to a movement threshold -- Kangaroo's criterion, checked
 every 10th iteration: mean squared velocity below ``threshold`` -- or to a
 maximum iteration count, like Kangaroo's Zombie solver.  Either can be
-given a score of the recorded states: it then returns the best-scored one
-and stops once the particles have clearly left it (a degenerating or
-diverging solve), as a user stops the live solver.
+given a score of the recorded states: it then stops once the particles have
+clearly left the sound states (a degenerating or diverging solve), as a user
+stops the live solver, and returns the last sound state (:func:`run`) or the
+best-scored one (:func:`zombie`).
 """
 
 from dataclasses import dataclass
@@ -135,18 +136,21 @@ class KangarooSolver:
 
 
 class _Best:
-    """The best-scored recorded state of a run, and whether the run has left it for good.
+    """The state a scored run keeps, and whether the run has left sound states for good.
 
     Parameters
     ----------
     score : callable or None
         ``score(figures) -> float``, lower is better; None keeps nothing.
     give_up : float
-        The run should stop once a score exceeds ``give_up`` times the best (or is not finite).
+        The run should stop once a score exceeds ``give_up`` times the best so far (or is not finite).
+    latest : bool
+        Keep the latest state still within ``give_up`` times the best (a run
+        that is still working), rather than the best-scored one.
     """
 
-    def __init__(self, score, give_up):
-        self.score, self.give_up = score, float(give_up)
+    def __init__(self, score, give_up, latest):
+        self.score, self.give_up, self.latest = score, float(give_up), latest
         self.value, self.iteration, self.x = np.inf, None, None
 
     def offer(self, history, x, iteration):
@@ -154,13 +158,14 @@ class _Best:
         if self.score is None:
             return True
         value = float(self.score({key: values[-1] for key, values in history.items()}))
-        if value < self.value:
-            self.value, self.iteration, self.x = value, iteration, x.copy()
-            return True
-        return bool(value <= self.give_up * self.value)
+        sound = bool(value <= self.give_up * min(self.value, value))
+        if value < self.value or (self.latest and sound):
+            self.iteration, self.x = iteration, x.copy()
+        self.value = min(self.value, value)
+        return sound
 
     def result(self, solver, iterations, converged, history):
-        """A SolveResult holding the best state, or the solver's last one when nothing was kept."""
+        """A SolveResult holding the kept state, or the solver's last one when nothing was kept."""
         x = solver.x.copy() if self.x is None else self.x
         return SolveResult(x, iterations, converged, history, self.iteration)
 
@@ -188,9 +193,10 @@ def run(
     """Iterate ``iterations`` times under strength ramps (Kangaroo's live Solver, stopped by hand).
 
     With a ``score`` the run is stopped the way a designer stops the live
-    solver: it keeps the recorded state that scored best, and ends early once
-    the score has grown past ``give_up`` times that best (the particles have
-    left it for a degenerate or diverging state) or is not finite.
+    solver: it ends early once the score has grown past ``give_up`` times
+    the best so far (the particles have left the sound states for a
+    degenerate or diverging one) or is not finite, and keeps the last state
+    before that.
 
     Parameters
     ----------
@@ -212,12 +218,12 @@ def run(
     Returns
     -------
     SolveResult
-        ``x`` is the best-scored recorded state (``kept`` says which) with a
-        score, else the last.
+        ``x`` is, with a score, the last recorded state within ``give_up``
+        times the best (``kept`` says which), else the last.
     """
     history: Dict[str, List[float]] = {"iteration": []}
     tick = max(iterations // 10, 1)
-    best = _Best(score, give_up)
+    best = _Best(score, give_up, latest=True)
     i = -1
     for i in range(iterations):
         for r in ramps:
@@ -258,7 +264,7 @@ def zombie(
     """
     history: Dict[str, List[float]] = {"iteration": []}
     tick = max(max_iterations // 10, 1)
-    best = _Best(score, give_up)
+    best = _Best(score, give_up, latest=False)
     converged = False
     i = 0
     for i in range(max_iterations):

@@ -243,3 +243,17 @@ def test_exact_mode_says_which_creases_moved_most(tmp_path, capsys):
     worst = report["crease_report"][0]
     assert report["mode"] == "exact"
     assert f"{worst['deviation_max']:.2%}" in text.split("creases that moved most")[1]
+
+
+@pytest.mark.parametrize("name", ["hypar-arcs", "bump-rings", "bump-arcs", "saddle-bump-arcs", "cylinder-waves"])
+def test_run_meets_the_exact_limits_on_the_shipped_case_files(name, tmp_path, capsys):
+    """``curvefold run X.3dm`` (exact mode by default) on the reference case and four more, as a user runs it."""
+    from compas_curvefold.cases import case_path
+    from compas_curvefold.metrics import check_limits
+
+    out = tmp_path / name
+    assert main(["run", case_path(name), "--out", str(out), "--quiet"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["mode"] == "exact" and report["divisions"] == 32 and report["converged"] is True
+    assert check_limits(report, "exact") == []
+    assert "limit not met" not in capsys.readouterr().out

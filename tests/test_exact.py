@@ -364,3 +364,34 @@ def test_rabbit_ear_refolds_the_exact_pattern_onto_the_folded_mesh(rabbit_ear, s
     refolded = refold(rabbit_ear, path)
     assert refolded.shape == result.folded.shape
     assert kabsch_residual(refolded, result.folded) <= 1e-9 * result.diagonal
+
+
+def test_division_levels_halve_down_to_the_coarsest():
+    from compas_curvefold.exact import division_levels
+
+    assert division_levels(32, 16) == [16, 32]
+    assert division_levels(24, 16) == [24]
+    assert division_levels(100, 16) == [25, 50, 100]
+    assert division_levels(8, 16) == [8]
+    assert division_levels(16384, 16)[0] == 16 and len(division_levels(16384, 16)) == 11
+
+
+@pytest.mark.parametrize("name", ["saddle-bump-arcs", "bump-rings"])
+def test_a_developable_mesh_stays_developable_when_carried_to_twice_the_divisions(name, solved):
+    from compas_curvefold.exact import prolong
+
+    coarse, curves, result = solved[name]
+    fine = strip_mesh(curves, 2 * coarse.divisions)
+    x = prolong(result.mesh.vertices, coarse, fine)
+    assert metrics.face_planarity(x, fine.faces).max() <= 1e-12
+    assert np.nanmax(metrics.angle_defects(x, fine.faces)) <= 1e-12
+    # every coarse vertex is a fine vertex, the others lie on the coarse crease edges
+    assert np.array_equal(x[fine.rows[:, ::2]], result.mesh.vertices[coarse.rows])
+
+
+def test_the_solve_refines_level_by_level_and_records_them():
+    mesh, curves, surface = case_mesh("saddle-bump-arcs", 32)
+    result = develop_exact(mesh, curves, surface)
+    levels = sorted(set(result.history["divisions"]))
+    assert levels == [16.0, 32.0] and result.history["divisions"][-1] == 32.0
+    assert result.converged and result.mesh.vertices.shape == mesh.vertices.shape

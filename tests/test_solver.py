@@ -63,7 +63,7 @@ def test_run_applies_ramps_and_records_a_monitor():
     assert result.history["residual:Planarize"][-1] < 0.1 * result.history["residual:Planarize"][0]
 
 
-def test_a_scored_run_keeps_its_best_state_and_stops_once_it_has_left_it():
+def test_a_scored_run_stops_once_it_has_left_its_sound_states_and_keeps_the_last():
     # A spring pushes the second particle out, so every recorded state differs; the scores are given.
     x = np.array([[0.0, 0, 0], [0.2, 0, 0]])
     g = [goals.Anchor([0], [[0.0, 0, 0]], 1e4), goals.Length([[0, 1]], [1.0], 1.0)]
@@ -75,8 +75,9 @@ def test_a_scored_run_keeps_its_best_state_and_stops_once_it_has_left_it():
         return {"score": next(scores)}
 
     result = run(KangarooSolver(x, g), 100, [], monitor=monitor, score=lambda f: f["score"])
-    assert result.iterations == 6 and result.kept == 3
-    assert np.array_equal(result.x, seen[2]) and not np.array_equal(result.x, seen[-1])
+    # 12 is more than ten times the best (1): the run stops there and keeps the state before it.
+    assert result.iterations == 6 and result.kept == 5
+    assert np.array_equal(result.x, seen[4]) and not np.array_equal(result.x, seen[-1])
 
 
 def test_a_scored_zombie_stops_where_its_state_degenerates():
