@@ -16,13 +16,13 @@ surfaces are curved so that this stays within the 3 % drift limit.
 
 Exact mode makes the strips developable and moves the creases instead.
 At a folded curved crease the two strips' tangent planes are mirror images
-in the crease's osculating plane, so a crease can only bend out of the
-sheet where it also bends within it (its normal curvature is at most its
-curvature times the sine of half the fold angle).  Creases that curve one
-way all along (arcs, rings) fold exactly close to their design curves;
-waves, whose in-sheet curvature changes sign, must straighten out of the
-surface near their inflections: on ``hypar-waves`` they move 5 % of the
-diagonal, which its crease report states.
+in the crease's osculating plane, so its normal curvature and its curvature
+within the sheet satisfy ``tan(fold / 2) = |k_n| / k_g``: a crease can follow
+a target that bends it only where it also curves within the sheet.  Arcs
+fold exactly close to their design curves; waves, whose in-sheet curvature
+vanishes at their inflections, must straighten out of the surface there:
+on ``hypar-waves`` they move 5 % of the diagonal, which its crease report
+states.
 """
 
 import os

@@ -74,9 +74,10 @@ creases off their curves as little as the (local) optimum allows, and
 :attr:`ExactResult.crease_report` says which creases move most.  How far
 they must move depends on the creases' shape: at a folded crease the two
 strips' tangent planes are mirror images in the crease's osculating plane,
-so a crease bends out of the sheet only as far as it bends within it; a
-crease whose curvature in the sheet changes sign (a wave) must straighten
-out of the target near its inflections.
+so its normal curvature and its curvature within the sheet satisfy
+``tan(fold / 2) = |k_n| / k_g``; a crease whose curvature in the sheet
+vanishes (the inflections of a wave) must straighten out of a target that
+bends it.
 """
 
 import time

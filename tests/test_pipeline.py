@@ -15,7 +15,7 @@ from compas_curvefold.metrics import check_limits
 from compas_curvefold.pipeline import fold
 from compas_curvefold.pipeline import model_from_3dm
 
-CASES = ["hypar-waves", "saddle-waves", "bump-rings", "saddle-bump-arcs", "cylinder-waves"]
+CASES = ["hypar-waves", "saddle-waves", "bump-rings", "bump-arcs", "saddle-bump-arcs", "cylinder-waves"]
 DIVISIONS = 24
 
 

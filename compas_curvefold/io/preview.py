@@ -8,7 +8,8 @@ Four panels, after the paper's figures:
    rulings pale yellow);
 3. the angle-sum deviation as a colour map over the flat pattern (Figure 9);
 4. the convergence history, every series of ``result.history`` (but the
-   iteration counters) against the iteration on a log scale (Figure 3 as
+   iteration counters and the bookkeeping of the exact solve: level, start,
+   phase, damping, time) against the iteration on a log scale (Figure 3 as
    numbers), or a note when the result came from no iterative solve.
 
 The angle-sum deviation of a vertex is ``|sum of folded corner angles - sum of
@@ -30,6 +31,8 @@ from compas_curvefold.metrics import corner_angle_sums
 
 COLOURMAP = "YlOrRd"
 COUNTERS = ("iteration", "iterations")
+# Bookkeeping series of a solve's history: which level, start or phase a step belongs to, and when.
+BOOKKEEPING = ("divisions", "start", "phase", "seconds", "damping")
 LINE_COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "ruling": "#e6c800"}
 
 
@@ -120,7 +123,7 @@ def _history_panel(axes, history):
     series = {
         name: np.asarray(values, dtype=float)
         for name, values in history.items()
-        if len(values) and not name.endswith(COUNTERS)
+        if len(values) and not name.endswith(COUNTERS) and name.rsplit(":", 1)[-1] not in BOOKKEEPING
     }
     series = {name: values for name, values in series.items() if np.any(values > 0)}
     axes.set_title("Convergence history")
@@ -135,7 +138,7 @@ def _history_panel(axes, history):
         x = counter + offsets[stage] if len(counter) == len(values) else np.arange(1, len(values) + 1)
         axes.plot(x, np.where(values > 0, values, np.nan), label=name, linewidth=1)
     axes.set_yscale("log")
-    axes.set_xlabel("iteration (generation, then unfolding)")
+    axes.set_xlabel("iteration (generation, then unfolding)" if "develop" in offsets else "iteration")
     axes.set_ylabel("value (model units; rad for angles)")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize="x-small", ncol=2 if len(series) > 6 else 1)
