@@ -298,6 +298,7 @@ def test_start_positions_are_used_and_checked():
         {"spacing": -1.0},
         {"spacing_min": 1.5},
         {"max_iterations": 0},
+        {"coarsest": 2},
     ],
 )
 def test_bad_settings_are_input_errors(changes):
@@ -395,3 +396,15 @@ def test_the_solve_refines_level_by_level_and_records_them():
     levels = sorted(set(result.history["divisions"]))
     assert levels == [16.0, 32.0] and result.history["divisions"][-1] == 32.0
     assert result.converged and result.mesh.vertices.shape == mesh.vertices.shape
+
+
+def test_closely_spaced_creases_fold_with_a_deeper_pleat():
+    """25 arcs, four times closer than the reference's: a 30 degree pleat keeps every crease folding."""
+    surface = cases.CASES[cases.REFERENCE].surface()
+    curves = prepare_creases(pipeline.model_from_pattern(surface, pattern.concentric_arcs(count=25)).curves)
+    mesh = strip_mesh(curves, 32)
+    result = develop_exact(mesh, curves, surface, ExactSettings(pleat=30.0))
+    assert result.converged
+    assert max(entry["deviation_max"] for entry in result.crease_report) <= 0.01
+    angle, _ = dihedral_angles(result.mesh.vertices, *crease_hinges(mesh))
+    assert np.degrees(np.abs(angle)).min() >= 1.0  # no crease stops folding
