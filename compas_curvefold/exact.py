@@ -549,6 +549,11 @@ class Constraints:
 # --------------------------------------------------------------------------- objective
 
 
+def _normal_projectors(tangents):
+    """Projectors (m, 3, 3) onto the planes normal to unit tangents (m, 3) (zero tangents: the identity)."""
+    return np.eye(3)[None] - tangents[:, :, None] * tangents[:, None, :]
+
+
 def _second_differences(mesh):
     """(p, n) csr: second differences along every curve (cyclic on rings), interior points of open curves."""
     rows = mesh.rows
@@ -620,7 +625,7 @@ class Objective:
         foot, t = self._feet(x, self.curve_of, "vertices")
         t[self.pinned] = 0.0
         foot[self.pinned] = self.rest[self.pinned]
-        projector = np.eye(3)[None] - t[:, :, None] * t[:, None, :]
+        projector = _normal_projectors(t)
         d = x - foot
         r_curve = self.weight * np.einsum("nij,nj->ni", projector, d).ravel()
         r_chord, chord_projector = self._chord_residuals(x)
@@ -690,7 +695,7 @@ class Objective:
         midpoint = 0.5 * (x[self.spaced[:, 0]] + x[self.spaced[:, 1]])
         curve = self.curve_of[self.spaced[:, 0]]
         foot, t = self._feet(midpoint, curve, "chords")
-        projector = np.eye(3)[None] - t[:, :, None] * t[:, None, :]
+        projector = _normal_projectors(t)
         return self.weight * np.einsum("nij,nj->ni", projector, midpoint - foot).ravel(), projector
 
     def _chord_jacobian(self, projector):

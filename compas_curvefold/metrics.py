@@ -557,11 +557,8 @@ def distance_to_polylines(points, polylines, candidates=8):
         balls = tree.query_ball_point(points[unsure], best[unsure] + half)
         owner = np.repeat(unsure, [len(ball) for ball in balls])
         segment = np.concatenate([np.asarray(ball, dtype=int) for ball in balls])
-        offset = points[owner] - starts[segment]
-        span = ends[segment] - starts[segment]
-        length2 = _dot(span, span)
-        t = np.clip(_dot(offset, span) / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
-        np.minimum.at(best, owner, np.linalg.norm(offset - t[:, None] * span, axis=1))
+        distance = _point_segment_distances(points[owner], starts[segment][:, None], ends[segment][:, None])
+        np.minimum.at(best, owner, distance[:, 0])
     return best
 
 

@@ -253,14 +253,7 @@ def _apexes(points, flat, u, v, corners, normal):
     length = np.sqrt(np.einsum("ij,ij->i", e, e))
     w = points[corners] - points[u]
     foot = np.einsum("ij,ij->i", w, e) / length
-    cross = np.stack(
-        [
-            e[:, 1] * w[:, 2] - e[:, 2] * w[:, 1],
-            e[:, 2] * w[:, 0] - e[:, 0] * w[:, 2],
-            e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0],
-        ],
-        axis=1,
-    )
+    cross = np.cross(e, w)
     height = np.sqrt(np.einsum("ij,ij->i", cross, cross)) / length
     height = np.where(np.einsum("ij,ij->i", cross, normal) < 0, -height, height)
     along = flat[v] - flat[u]
