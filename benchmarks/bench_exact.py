@@ -35,21 +35,21 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import least_squares
 
-from compas_curvefold import cases
 from compas_curvefold import metrics
-from compas_curvefold import pattern
 from compas_curvefold import pipeline
-from compas_curvefold.curves import CreaseCurve
-from compas_curvefold.curves import prepare_creases
-from compas_curvefold.develop import DevelopSettings
-from compas_curvefold.develop import develop
-from compas_curvefold.exact import Constraints
-from compas_curvefold.exact import ExactSettings
-from compas_curvefold.exact import Objective
-from compas_curvefold.exact import develop_exact
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.metrics import angle_defects
-from compas_curvefold.metrics import face_planarity
+from compas_curvefold.exact.constraints import Constraints
+from compas_curvefold.exact.levels import develop_exact
+from compas_curvefold.exact.objective import Objective
+from compas_curvefold.exact.settings import ExactSettings
+from compas_curvefold.geometry import pattern
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.develop import develop
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.metrics.measures import angle_defects
+from compas_curvefold.metrics.measures import face_planarity
+from compas_curvefold.pipeline import cases
 
 THRESHOLDS = (1e-4, 1e-8, 1e-10)
 
@@ -165,7 +165,7 @@ import resource, sys, time
 import numpy as np
 sys.path.insert(0, {here!r})
 from bench_exact import hypar_arcs
-from compas_curvefold.exact import develop_exact
+from compas_curvefold.exact.levels import develop_exact
 from compas_curvefold.metrics import angle_defects, edge_length_drift, face_planarity
 mesh, curves, surface = hypar_arcs({count}, {divisions})
 clock = time.perf_counter()

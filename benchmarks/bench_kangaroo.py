@@ -14,14 +14,14 @@ import time
 
 import numpy as np
 
-from compas_curvefold.cases import case_model
-from compas_curvefold.curves import prepare_creases
-from compas_curvefold.develop import DevelopSettings
-from compas_curvefold.develop import develop
-from compas_curvefold.develop import generation_goals
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.solver import KangarooSolver
-from compas_curvefold.unfold import unfold
+from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.develop import develop
+from compas_curvefold.kangaroo.develop import generation_goals
+from compas_curvefold.kangaroo.solver import KangarooSolver
+from compas_curvefold.kangaroo.unfold import unfold
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.pipeline.cases import case_model
 
 
 def loop_step(x, v, goals, damping=0.9):

@@ -16,7 +16,7 @@ isometric to the flat ones.
 
 import numpy as np
 
-from compas_curvefold.result import FoldResult
+from compas_curvefold.pipeline.fold import FoldResult
 
 
 def edges_of_faces(faces):

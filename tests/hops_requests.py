@@ -18,10 +18,12 @@ from pathlib import Path
 import numpy as np
 import rhino3dm
 
-from compas_curvefold import nurbs
-from compas_curvefold.pattern import flow_along_surface
-from compas_curvefold.pattern import parallel_waves
-from compas_curvefold.surfaces import HyparSurface
+from compas_curvefold.geometry import nurbs
+from compas_curvefold.geometry.pattern import flow_along_surface
+from compas_curvefold.geometry.pattern import parallel_waves
+from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.io.rhino.convert import curve_to_rhino
+from compas_curvefold.io.rhino.convert import surface_to_rhino
 
 HOPS_DATA = Path(__file__).resolve().parents[1] / "data" / "hops"
 DIVISIONS, ITERATIONS, MAX_ITERATIONS = 12, 100, 300
@@ -62,11 +64,11 @@ def request(pointer, values):
 def reference_geometry():
     """The reference case as rhino3dm geometry: (Brep surface, list of NurbsCurve creases)."""
     surface = HyparSurface(size=1.0, height=0.1)
-    brep = rhino3dm.Brep.CreateFromSurface(nurbs.surface_data_to_rhino(surface.to_nurbs()))
+    brep = rhino3dm.Brep.CreateFromSurface(surface_to_rhino(surface.to_nurbs(), rhino3dm))
     curves = []
     for crease in flow_along_surface(parallel_waves(count=7, amplitude=0.02), surface):
         points = crease.at_lengths(np.linspace(0.0, crease.length, 33))
-        curves.append(nurbs.curve_data_to_rhino(nurbs.interpolate_curve(points, degree=3)))
+        curves.append(curve_to_rhino(nurbs.interpolate_curve(points, degree=3), rhino3dm))
     return brep, curves
 
 
@@ -106,7 +108,7 @@ def build_requests(app):
 
 
 def main():
-    from compas_curvefold.hops import create_app
+    from compas_curvefold.grasshopper.hops.server import create_app
 
     HOPS_DATA.mkdir(parents=True, exist_ok=True)
     for name, body in build_requests(create_app()).items():

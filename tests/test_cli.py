@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 import rhino3dm
 
-from compas_curvefold.cases import REFERENCE
-from compas_curvefold.cases import case_model
-from compas_curvefold.cases import write_case_3dm
-from compas_curvefold.cli import main
-from compas_curvefold.io.rhino import write_model
-from compas_curvefold.nurbs import interpolate_curve
-from compas_curvefold.surfaces import HyparSurface
+from compas_curvefold.cli.main import main
+from compas_curvefold.geometry.nurbs import interpolate_curve
+from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.io.rhino.write import write_case_3dm
+from compas_curvefold.io.rhino.write import write_model
+from compas_curvefold.pipeline.cases import REFERENCE
+from compas_curvefold.pipeline.cases import case_model
 
 FAST = ["--divisions", "8", "--iterations", "300", "--quiet"]
 
@@ -101,9 +101,9 @@ def model_file(tmp_path, curves, surfaces=1, layers=True):
     )
     if surfaces > 1:
         model = rhino3dm.File3dm.Read(str(path))
-        from compas_curvefold.nurbs import surface_data_to_rhino
+        from compas_curvefold.io.rhino.convert import surface_to_rhino
 
-        model.Objects.AddSurface(surface_data_to_rhino(srf))
+        model.Objects.AddSurface(surface_to_rhino(srf, rhino3dm))
         model.Write(str(path), 8)
     return path
 
@@ -149,7 +149,7 @@ def _no_surface(tmp_path):
 
 
 def _point_curve():
-    from compas_curvefold.nurbs import NurbsCurveData
+    from compas_curvefold.geometry.nurbs import NurbsCurveData
 
     return NurbsCurveData(3, np.zeros((4, 3)), np.ones(4), np.array([0, 0, 0, 1, 1, 1.0]))
 
@@ -199,7 +199,7 @@ def test_an_output_path_that_is_a_file_is_refused_before_any_work(tmp_path, caps
 
 
 def test_case_models_from_files_match_the_analytic_ones(case_file):
-    from compas_curvefold.pipeline import model_from_3dm
+    from compas_curvefold.pipeline.model import model_from_3dm
 
     a, b = model_from_3dm(str(case_file)), case_model("hypar-waves")
     assert len(a.curves) == len(b.curves)
@@ -248,8 +248,8 @@ def test_exact_mode_says_which_creases_moved_most(tmp_path, capsys):
 @pytest.mark.parametrize("name", ["hypar-arcs", "bump-rings", "bump-arcs", "saddle-bump-arcs", "cylinder-waves"])
 def test_run_meets_the_exact_limits_on_the_shipped_case_files(name, tmp_path, capsys):
     """``curvefold run X.3dm`` (exact mode by default) on the reference case and four more, as a user runs it."""
-    from compas_curvefold.cases import case_path
-    from compas_curvefold.metrics import check_limits
+    from compas_curvefold.metrics.limits import check_limits
+    from compas_curvefold.pipeline.cases import case_path
 
     out = tmp_path / name
     assert main(["run", case_path(name), "--out", str(out), "--quiet"]) == 0

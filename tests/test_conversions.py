@@ -1,4 +1,4 @@
-"""Rhino geometry to and from arrays and exchange objects (``compas_curvefold.conversions``), on rhino3dm."""
+"""Rhino geometry to and from arrays and exchange objects (``compas_curvefold.grasshopper.exchange``), on rhino3dm."""
 
 import json
 import sys
@@ -11,20 +11,26 @@ from hypothesis import given
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from compas_curvefold import conversions as cv
-from compas_curvefold import nurbs
 from compas_curvefold import pipeline
-from compas_curvefold.curves import CreaseCurve
-from compas_curvefold.develop import DevelopSettings
+import importlib
+
+fold_module = importlib.import_module("compas_curvefold.pipeline.fold")
 from compas_curvefold.errors import InputError
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.mesh import strip_topology
-from compas_curvefold.metrics import edge_length_drift
-from compas_curvefold.pattern import flow_along_surface
-from compas_curvefold.pattern import parallel_waves
-from compas_curvefold.surfaces import HyparSurface
-from compas_curvefold.surfaces import cylinder
-from compas_curvefold.unfold import UnfoldSettings
+from compas_curvefold.geometry import nurbs
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.pattern import flow_along_surface
+from compas_curvefold.geometry.pattern import parallel_waves
+from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.geometry.surfaces import cylinder
+from compas_curvefold.grasshopper import exchange as cv
+from compas_curvefold.io.rhino.convert import curve_data
+from compas_curvefold.io.rhino.convert import curve_to_rhino
+from compas_curvefold.io.rhino.convert import surface_to_rhino
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.mesh.strip import strip_topology
+from compas_curvefold.metrics.measures import edge_length_drift
 
 G = rhino3dm
 
@@ -53,13 +59,13 @@ def test_geometry_module_prefers_rhino_geometry(monkeypatch):
     "curve",
     [
         circle(),
-        nurbs.curve_data_to_rhino(nurbs.interpolate_curve(np.array([[0, 0, 0], [1, 2, 0], [3, 1, 1], [4, 4, 2.0]]))),
+        curve_to_rhino(nurbs.interpolate_curve(np.array([[0, 0, 0], [1, 2, 0], [3, 1, 1], [4, 4, 2.0]])), rhino3dm),
         rhino3dm.LineCurve(rhino3dm.Point3d(0, 0, 0), rhino3dm.Point3d(3, 4, 0)),
     ],
     ids=["rational circle", "cubic", "line"],
 )
 def test_curve_data_reads_what_nurbs_reads(curve):
-    data, reference = cv.curve_data(curve), nurbs.curve_data_from_rhino(curve)
+    data, reference = cv.curve_data(curve), curve_data(curve)
     assert data.degree == reference.degree and data.periodic == reference.periodic
     for name in ("control_points", "weights", "knots"):
         assert np.array_equal(getattr(data, name), getattr(reference, name)), name
@@ -91,7 +97,7 @@ def test_non_curves_are_input_errors():
 def test_surfaces_round_trip_through_rhino(target):
     data = target.to_nurbs()
     surface = cv.surface_to_rhino(data, G)
-    assert surface.Encode() == nurbs.surface_data_to_rhino(data).Encode()
+    assert surface.Encode() == surface_to_rhino(data, rhino3dm).Encode()
     for geometry in (surface, rhino3dm.Brep.CreateFromSurface(surface)):
         back = cv.surface_data(geometry)
         assert np.allclose(back.control_points, data.control_points, rtol=0, atol=1e-15)
@@ -204,7 +210,7 @@ def developable_strip():
 
 
 def test_other_modes_lay_the_faces_out_or_keep_the_fold_layout(monkeypatch):
-    monkeypatch.setattr(pipeline, "MODES", tuple(pipeline.MODES) + ("layout",))
+    monkeypatch.setattr(fold_module, "MODES", tuple(fold_module.MODES) + ("layout",))
     folded = developable_strip()
     flat = cv.unfold_strips(folded, "layout")
     strip, attributes = cv.strip_from_compas(flat)

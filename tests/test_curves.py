@@ -6,10 +6,10 @@ from hypothesis import given
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from compas_curvefold.curves import CreaseCurve
-from compas_curvefold.curves import CurveSet
-from compas_curvefold.curves import prepare_creases
 from compas_curvefold.errors import InputError
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import CurveSet
+from compas_curvefold.geometry.curves import prepare_creases
 
 
 def wave(y, n=400, amp=0.05):

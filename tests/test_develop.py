@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from compas_curvefold.cases import case_model
-from compas_curvefold.curves import prepare_creases
-from compas_curvefold.develop import DevelopSettings
-from compas_curvefold.develop import develop
 from compas_curvefold.errors import InputError
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.metrics import crease_deviation
-from compas_curvefold.metrics import face_planarity
+from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.develop import develop
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.metrics.fidelity import crease_deviation
+from compas_curvefold.metrics.measures import face_planarity
+from compas_curvefold.pipeline.cases import case_model
 
 
 @pytest.fixture(scope="module")
@@ -54,11 +54,11 @@ def test_bad_settings_are_refused(field, value):
 
 def test_a_solve_that_starts_collapsing_quads_keeps_its_last_sound_state():
     """On arcs across a saddle Planarize at full strength slides crease vertices together; the result stops short."""
-    from compas_curvefold.develop import crossed_quads
-    from compas_curvefold.metrics import angle_defects
-    from compas_curvefold.pattern import concentric_arcs
-    from compas_curvefold.pipeline import model_from_pattern
-    from compas_curvefold.surfaces import HyparSurface
+    from compas_curvefold.geometry.pattern import concentric_arcs
+    from compas_curvefold.geometry.surfaces import HyparSurface
+    from compas_curvefold.kangaroo.develop import crossed_quads
+    from compas_curvefold.metrics.measures import angle_defects
+    from compas_curvefold.pipeline.model import model_from_pattern
 
     model = model_from_pattern(HyparSurface(1.0, 0.1, form="saddle"), concentric_arcs(count=6))
     curves = prepare_creases(model.curves)

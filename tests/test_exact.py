@@ -10,30 +10,31 @@ import pytest
 from refolding import kabsch_residual
 from refolding import refold
 
-from compas_curvefold import cases
 from compas_curvefold import metrics
-from compas_curvefold import pattern
 from compas_curvefold import pipeline
-from compas_curvefold import surfaces
-from compas_curvefold.curves import CreaseCurve
-from compas_curvefold.curves import prepare_creases
 from compas_curvefold.errors import InputError
-from compas_curvefold.exact import Constraints
-from compas_curvefold.exact import ExactSettings
-from compas_curvefold.exact import Objective
-from compas_curvefold.exact import corner_sines
-from compas_curvefold.exact import crease_hinges
-from compas_curvefold.exact import crease_report
-from compas_curvefold.exact import develop_exact
-from compas_curvefold.exact import dihedral_angles
-from compas_curvefold.exact import fold_senses
-from compas_curvefold.exact import layout_face
-from compas_curvefold.exact import pleated_start
+from compas_curvefold.exact.constraints import Constraints
+from compas_curvefold.exact.constraints import corner_sines
+from compas_curvefold.exact.levels import develop_exact
+from compas_curvefold.exact.levels import fold_senses
+from compas_curvefold.exact.levels import pleated_start
+from compas_curvefold.exact.objective import Objective
+from compas_curvefold.exact.report import crease_report
+from compas_curvefold.exact.settings import ExactSettings
+from compas_curvefold.geometry import pattern
+from compas_curvefold.geometry import surfaces
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import prepare_creases
 from compas_curvefold.io.fold import write_fold
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.mesh import strip_topology
-from compas_curvefold.unfold import central_face
-from compas_curvefold.unfold import lay_out_faces
+from compas_curvefold.mesh import topology
+from compas_curvefold.mesh.layout import central_face
+from compas_curvefold.mesh.layout import lay_out_faces
+from compas_curvefold.mesh.layout import layout_face
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.mesh.strip import strip_topology
+from compas_curvefold.mesh.topology import crease_hinges
+from compas_curvefold.metrics.measures import dihedral_angles
+from compas_curvefold.pipeline import cases
 
 CASES = {
     "cylinder-waves": lambda: (surfaces.cylinder(1.0, 0.8), pattern.parallel_waves(count=4, amplitude=0.02)),
@@ -123,7 +124,7 @@ def wrapped_grid(rows, columns, radius):
 def test_layout_keeps_edges_and_diagonals_of_a_developable_mesh_to_round_off():
     points, faces = wrapped_grid(9, 40, 0.3)
     flat = lay_out_faces(points, faces, start=len(faces) // 2)
-    edges, _ = metrics.edges_from_faces(faces)
+    edges, _ = topology.edges_from_faces(faces)
     diagonals = np.concatenate([faces[:, [0, 2]], faces[:, [1, 3]]])
     assert metrics.edge_length_drift(points, flat, edges).max() <= 1e-14
     assert metrics.edge_length_drift(points, flat, diagonals).max() <= 1e-14
@@ -368,7 +369,7 @@ def test_rabbit_ear_refolds_the_exact_pattern_onto_the_folded_mesh(rabbit_ear, s
 
 
 def test_division_levels_halve_down_to_the_coarsest():
-    from compas_curvefold.exact import division_levels
+    from compas_curvefold.exact.levels import division_levels
 
     assert division_levels(32, 16) == [16, 32]
     assert division_levels(24, 16) == [24]
@@ -379,7 +380,7 @@ def test_division_levels_halve_down_to_the_coarsest():
 
 @pytest.mark.parametrize("name", ["saddle-bump-arcs", "bump-rings"])
 def test_a_developable_mesh_stays_developable_when_carried_to_twice_the_divisions(name, solved):
-    from compas_curvefold.exact import prolong
+    from compas_curvefold.exact.levels import prolong
 
     coarse, curves, result = solved[name]
     fine = strip_mesh(curves, 2 * coarse.divisions)

@@ -6,9 +6,9 @@ from hypothesis import given
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from compas_curvefold import goals
-from compas_curvefold.curves import CreaseCurve
-from compas_curvefold.curves import CurveSet
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import CurveSet
+from compas_curvefold.kangaroo import goals
 
 
 def apply(x, goal, factor=1.0):

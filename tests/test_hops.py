@@ -28,16 +28,16 @@ from hops_requests import geometry_item
 from hops_requests import item
 from hops_requests import tree
 
-from compas_curvefold import conversions as cv
-from compas_curvefold.curves import prepare_creases
-from compas_curvefold.develop import DevelopSettings
 from compas_curvefold.errors import InputError
-from compas_curvefold.hops import make_server
-from compas_curvefold.metrics import corner_angle_sums
-from compas_curvefold.metrics import edge_length_drift
-from compas_curvefold.pipeline import Model
-from compas_curvefold.pipeline import fold
-from compas_curvefold.unfold import UnfoldSettings
+from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.grasshopper import exchange as cv
+from compas_curvefold.grasshopper.hops.server import make_server
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+from compas_curvefold.metrics.measures import corner_angle_sums
+from compas_curvefold.metrics.measures import edge_length_drift
+from compas_curvefold.pipeline.fold import fold
+from compas_curvefold.pipeline.model import Model
 
 pytest.importorskip("ghhops_server")
 
@@ -130,7 +130,7 @@ def test_component_metadata_is_what_hops_reads(server):
     assert list(by_name) == ["Creases", "Divisions", "Mode", "Iterations", "MaxIterations", "Surface"]
     assert by_name["Creases"]["ParamType"] == "Curve" and by_name["Creases"]["AtMost"] == 2147483647
     assert by_name["Creases"]["AtLeast"] == 1 and by_name["Surface"]["AtLeast"] == 0
-    assert by_name["Divisions"]["Default"] == 32 and by_name["Mode"]["Default"] == "kangaroo"
+    assert by_name["Divisions"]["Default"] == 32 and by_name["Mode"]["Default"] == "exact"
     assert [p["Name"] for p in meta["Outputs"]] == ["Folded", "Flat", "Mountain", "Valley", "Report"]
     assert all(p["Description"] for p in meta["Inputs"] + meta["Outputs"])
 
@@ -232,11 +232,14 @@ def test_inputs_on_other_branches_and_compute_style_items(server, develop_answer
 
 
 def test_optional_inputs_may_be_omitted(server, develop_answer):
-    body = with_value(with_value(recorded("develop"), "Mode", None), "Surface", None)
+    body = with_value(recorded("develop"), "Surface", None)
     status, answer = solve(server, body)
     assert status == 200, answer
     assert report(answer)["mode"] == "kangaroo"
     assert outputs(answer)["Folded"][0].Encode() == outputs(develop_answer)["Folded"][0].Encode()
+    status, answer = solve(server, with_value(body, "Mode", None))
+    assert status == 200, answer
+    assert report(answer)["mode"] == "exact"
 
 
 def test_a_component_uri_solves_directly(server):
@@ -382,7 +385,7 @@ def test_serving_prints_nothing(server, capfd):
 def test_serve_says_where_it_listens_leaves_logging_alone_and_stops_on_interrupt():
     code = (
         "import logging\n"
-        "from compas_curvefold.hops import serve\n"
+        "from compas_curvefold.grasshopper.hops.server import serve\n"
         "serve('127.0.0.1', 0)\n"
         "root = logging.getLogger()\n"
         "print(root.level, len(root.handlers), logging.getLogger('Hops').getEffectiveLevel())\n"

@@ -15,13 +15,13 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from compas_curvefold.errors import InputError
-from compas_curvefold.io.rhino import describe_model
-from compas_curvefold.io.rhino import read_model
-from compas_curvefold.io.rhino import write_model
-from compas_curvefold.nurbs import NurbsCurveData
-from compas_curvefold.nurbs import NurbsSurfaceData
-from compas_curvefold.nurbs import curve_data_to_rhino
-from compas_curvefold.nurbs import surface_data_to_rhino
+from compas_curvefold.geometry.nurbs import NurbsCurveData
+from compas_curvefold.geometry.nurbs import NurbsSurfaceData
+from compas_curvefold.io.rhino.convert import curve_to_rhino
+from compas_curvefold.io.rhino.convert import surface_to_rhino
+from compas_curvefold.io.rhino.read import describe_model
+from compas_curvefold.io.rhino.read import read_model
+from compas_curvefold.io.rhino.write import write_model
 
 STUFF = Path(__file__).parent / "data" / "rhino8" / "file3dm_stuff.3dm"
 P = rhino3dm.Point3d
@@ -218,7 +218,7 @@ def five_curve_classes():
 
 def test_curves_of_every_class_are_read_and_junk_is_skipped(tmp_path):
     classes = five_curve_classes()
-    objects = [(surface_data_to_rhino(saddle()), "surface", "")]
+    objects = [(surface_to_rhino(saddle(), rhino3dm), "surface", "")]
     objects += [(curve, "creases", "") for _, curve in classes]
     objects += [(thing, "junk", "") for thing in junk()]
     path = saved(model_with(objects, layers=("surface", "creases", "junk")), tmp_path / "classes.3dm")
@@ -238,8 +238,8 @@ def test_curves_of_every_class_are_read_and_junk_is_skipped(tmp_path):
 
 
 def test_describe_model_lists_every_object_and_the_outcome(tmp_path):
-    objects = [(surface_data_to_rhino(saddle()), "surface", "")]
-    objects += [(curve_data_to_rhino(crease(v)), "creases", f"c{v}") for v in (0.2, 0.8)]
+    objects = [(surface_to_rhino(saddle(), rhino3dm), "surface", "")]
+    objects += [(curve_to_rhino(crease(v), rhino3dm), "creases", f"c{v}") for v in (0.2, 0.8)]
     objects += [(thing, "junk", "") for thing in junk()]
     path = saved(model_with(objects, layers=("surface", "creases", "junk")), tmp_path / "listing.3dm")
 
@@ -254,9 +254,9 @@ def test_describe_model_lists_every_object_and_the_outcome(tmp_path):
 
 
 def test_without_layers_the_only_surface_and_every_curve_are_read(tmp_path):
-    objects = [(curve_data_to_rhino(crease(0.2)), "misc", "")]
-    objects += [(rhino3dm.Brep.CreateFromSurface(surface_data_to_rhino(saddle())), None, "")]
-    objects += [(curve_data_to_rhino(crease(v)), "other", "") for v in (0.5, 0.8)]
+    objects = [(curve_to_rhino(crease(0.2), rhino3dm), "misc", "")]
+    objects += [(rhino3dm.Brep.CreateFromSurface(surface_to_rhino(saddle(), rhino3dm)), None, "")]
+    objects += [(curve_to_rhino(crease(v), rhino3dm), "other", "") for v in (0.5, 0.8)]
     objects += [(thing, "other", "") for thing in junk()]
     path = saved(model_with(objects, layers=("misc", "other")), tmp_path / "nolayers.3dm")
 
@@ -282,11 +282,11 @@ def test_layers_match_case_insensitively_on_name_or_full_path(tmp_path):
         model.Layers.Add(layer)
     off = model.Layers.AddLayer("elsewhere", (0, 0, 0, 255))
     for geometry, layer_index in [
-        (surface_data_to_rhino(saddle()), 1),
-        (surface_data_to_rhino(saddle(weight=2.0)), off),
-        (curve_data_to_rhino(crease(0.2)), 2),
-        (curve_data_to_rhino(crease(0.5)), off),
-        (curve_data_to_rhino(crease(0.8)), 2),
+        (surface_to_rhino(saddle(), rhino3dm), 1),
+        (surface_to_rhino(saddle(weight=2.0), rhino3dm), off),
+        (curve_to_rhino(crease(0.2), rhino3dm), 2),
+        (curve_to_rhino(crease(0.5), rhino3dm), off),
+        (curve_to_rhino(crease(0.8), rhino3dm), 2),
     ]:
         attributes = rhino3dm.ObjectAttributes()
         attributes.LayerIndex = layer_index
@@ -307,11 +307,11 @@ def test_layers_match_case_insensitively_on_name_or_full_path(tmp_path):
 
 
 def test_flipped_brep_face_is_read_with_rhinos_normal(tmp_path):
-    brep = rhino3dm.Brep.CreateFromSurface(surface_data_to_rhino(saddle()))
+    brep = rhino3dm.Brep.CreateFromSurface(surface_to_rhino(saddle(), rhino3dm))
     brep.Flip()
     path = saved(
         model_with(
-            [(brep, "surface", "")] + [(curve_data_to_rhino(crease(v)), "creases", "") for v in (0.2, 0.8)],
+            [(brep, "surface", "")] + [(curve_to_rhino(crease(v), rhino3dm), "creases", "") for v in (0.2, 0.8)],
             layers=("surface", "creases"),
         ),
         tmp_path / "flipped.3dm",
@@ -320,7 +320,7 @@ def test_flipped_brep_face_is_read_with_rhinos_normal(tmp_path):
 
     model = read_model(path)
 
-    read, original = surface_data_to_rhino(model.surface), surface_data_to_rhino(saddle())
+    read, original = surface_to_rhino(model.surface, rhino3dm), surface_to_rhino(saddle(), rhino3dm)
     for u, v in [(0.1, 0.2), (0.9, 0.5), (1.7, 0.9)]:
         np.testing.assert_allclose(xyz(read.PointAt(2.0 - u, v)), xyz(original.PointAt(u, v)), atol=1e-12)
         np.testing.assert_allclose(xyz(read.NormalAt(2.0 - u, v)), -np.array(xyz(original.NormalAt(u, v))), atol=1e-12)
@@ -481,35 +481,37 @@ def test_damaged_object_record_with_intact_end_mark(tmp_path):
 
 
 def test_no_surface(tmp_path):
-    objects = [(curve_data_to_rhino(crease(v)), None, "") for v in (0.2, 0.8)] + [(junk()[1], None, "")]
+    objects = [(curve_to_rhino(crease(v), rhino3dm), None, "") for v in (0.2, 0.8)] + [(junk()[1], None, "")]
     path = saved(model_with(objects), tmp_path / "nosurface.3dm")
     fails(path, "no surface in the file", "layer named 'surface'")
 
 
 def test_no_surface_on_the_surface_layer(tmp_path):
-    objects = [(junk()[1], "surface", ""), (surface_data_to_rhino(saddle()), "other", "")]
-    objects += [(curve_data_to_rhino(crease(v)), "creases", "") for v in (0.2, 0.8)]
+    objects = [(junk()[1], "surface", ""), (surface_to_rhino(saddle(), rhino3dm), "other", "")]
+    objects += [(curve_to_rhino(crease(v), rhino3dm), "creases", "") for v in (0.2, 0.8)]
     path = saved(model_with(objects, layers=("surface", "other", "creases")), tmp_path / "emptylayer.3dm")
     fails(path, "no surface on layer 'surface'", "Mesh", "put the target surface on it")
 
 
 def test_several_surfaces_and_no_surface_layer(tmp_path):
-    objects = [(surface_data_to_rhino(saddle(w)), None, "") for w in (1.0, 2.0, 3.0)]
-    objects += [(curve_data_to_rhino(crease(v)), None, "") for v in (0.2, 0.8)]
+    objects = [(surface_to_rhino(saddle(w), rhino3dm), None, "") for w in (1.0, 2.0, 3.0)]
+    objects += [(curve_to_rhino(crease(v), rhino3dm), None, "") for v in (0.2, 0.8)]
     path = saved(model_with(objects), tmp_path / "three.3dm")
     fails(path, "3 surfaces in the file", "put the target surface on a layer named 'surface'")
 
 
 def test_several_surfaces_on_the_surface_layer(tmp_path):
-    objects = [(surface_data_to_rhino(saddle(w)), "surface", "") for w in (1.0, 2.0)]
-    objects += [(curve_data_to_rhino(crease(v)), "creases", "") for v in (0.2, 0.8)]
+    objects = [(surface_to_rhino(saddle(w), rhino3dm), "surface", "") for w in (1.0, 2.0)]
+    objects += [(curve_to_rhino(crease(v), rhino3dm), "creases", "") for v in (0.2, 0.8)]
     path = saved(model_with(objects, layers=("surface", "creases")), tmp_path / "two.3dm")
     fails(path, "layer 'surface' holds 2 surfaces", "keep only the target surface")
 
 
 @pytest.mark.parametrize("count", [0, 1])
 def test_fewer_than_two_creases(tmp_path, count):
-    objects = [(surface_data_to_rhino(saddle()), None, "")] + [(curve_data_to_rhino(crease(0.5)), None, "")] * count
+    objects = [(surface_to_rhino(saddle(), rhino3dm), None, "")] + [
+        (curve_to_rhino(crease(0.5), rhino3dm), None, "")
+    ] * count
     path = saved(model_with(objects), tmp_path / "few.3dm")
     fails(path, f"found {count} crease curve", "in the file", "draw at least two crease curves")
 
@@ -523,9 +525,12 @@ def test_zero_length_crease(tmp_path):
 
 
 def test_zero_length_line_curve(tmp_path):
-    objects = [(surface_data_to_rhino(saddle()), None, "")]
-    objects += [(rhino3dm.LineCurve(P(1, 1, 0), P(1, 1, 0)), None, ""), (curve_data_to_rhino(crease(0.2)), None, "")]
-    objects += [(curve_data_to_rhino(crease(0.8)), None, "")]
+    objects = [(surface_to_rhino(saddle(), rhino3dm), None, "")]
+    objects += [
+        (rhino3dm.LineCurve(P(1, 1, 0), P(1, 1, 0)), None, ""),
+        (curve_to_rhino(crease(0.2), rhino3dm), None, ""),
+    ]
+    objects += [(curve_to_rhino(crease(0.8), rhino3dm), None, "")]
     path = saved(model_with(objects), tmp_path / "zeroline.3dm")
     fails(path, "crease 'LineCurve #1' has zero length")
 

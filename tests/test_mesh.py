@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from compas_curvefold.curves import CreaseCurve
 from compas_curvefold.errors import InputError
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.mesh import strip_topology
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.mesh.strip import strip_topology
 
 
 @pytest.mark.parametrize("curves, divisions, closed", [(3, 4, False), (5, 7, False), (4, 6, True)])

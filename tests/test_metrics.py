@@ -23,7 +23,9 @@ from hypothesis import strategies as st
 
 from compas_curvefold import metrics
 from compas_curvefold.errors import InputError
-from compas_curvefold.result import FoldResult
+from compas_curvefold.mesh import topology
+from compas_curvefold.mesh.strip import untouched_strip
+from compas_curvefold.pipeline.fold import FoldResult
 
 # --------------------------------------------------------------------------- builders
 
@@ -167,7 +169,7 @@ def cube():
 def test_cube_vertices_have_defect_half_pi():
     points, faces = cube()
     assert np.allclose(metrics.corner_angle_sums(points, faces), 1.5 * np.pi)
-    assert not metrics.boundary_vertices(faces, 8).any()
+    assert not topology.boundary_vertices(faces, 8).any()
     assert np.allclose(metrics.angle_defects(points, faces), np.pi / 2)
 
 
@@ -179,7 +181,7 @@ def test_pyramid_apex_defect_and_boundary_nan():
     apex_angle = math.acos(h * h / (2 + h * h))
     assert defects[0] == pytest.approx(2 * math.pi - 4 * apex_angle, abs=1e-14)
     assert np.isnan(defects[1:]).all()
-    assert metrics.boundary_vertices(faces, 5).tolist() == [False, True, True, True, True]
+    assert topology.boundary_vertices(faces, 5).tolist() == [False, True, True, True, True]
 
 
 def test_flat_grid_has_no_defect():
@@ -187,7 +189,7 @@ def test_flat_grid_has_no_defect():
     i, j = np.divmod(np.arange(20), 5)
     points = np.column_stack([j * 0.3 + 0.1 * i, i * 0.7, np.zeros(20)])
     defects = metrics.angle_defects(points, faces)
-    interior = ~metrics.boundary_vertices(faces, 20)
+    interior = ~topology.boundary_vertices(faces, 20)
     assert interior.sum() == 6
     assert np.allclose(defects[interior], 0.0, atol=1e-14)
     assert np.isnan(defects[~interior]).all()
@@ -211,7 +213,7 @@ def test_planar_quads_and_triangles_have_zero_planarity():
 
 def test_face_normals_follow_vertex_order():
     points = np.array([[0, 0, 0], [2, 0, 0], [2, 1, 0], [0, 1, 0]], dtype=float)
-    assert np.allclose(metrics.face_normals(points, np.array([[0, 1, 2, 3], [3, 2, 1, 0]])), [[0, 0, 1], [0, 0, -1]])
+    assert np.allclose(topology.face_normals(points, np.array([[0, 1, 2, 3], [3, 2, 1, 0]])), [[0, 0, 1], [0, 0, -1]])
 
 
 # --------------------------------------------------------------------------- edges
@@ -219,7 +221,7 @@ def test_face_normals_follow_vertex_order():
 
 def test_edges_from_faces_matches_a_plain_loop():
     faces = grid_faces(4, 5)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     reference_edges, reference_faces = brute_edges(faces)
     assert np.array_equal(edges, reference_edges)
     assert np.array_equal(edge_faces, reference_faces)
@@ -228,7 +230,7 @@ def test_edges_from_faces_matches_a_plain_loop():
 
 def test_edges_from_faces_left_face_traverses_forward():
     faces = grid_faces(3, 6, closed=True)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     for (a, b), (left, right) in zip(edges.tolist(), edge_faces.tolist()):
         loop = faces[left].tolist()
         assert loop[(loop.index(a) + 1) % 4] == b
@@ -240,9 +242,9 @@ def test_edges_from_faces_left_face_traverses_forward():
 
 def test_edge_faces_for_any_orientation_and_unknown_edges():
     faces = grid_faces(3, 3)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     query = np.vstack([edges[::-1, ::-1], [[0, 8]]])
-    found = metrics.edge_faces_for(faces, query)
+    found = topology.edge_faces_for(faces, query)
     assert np.array_equal(found[:-1], edge_faces[::-1])
     assert found[-1].tolist() == [-1, -1]
 
@@ -250,7 +252,7 @@ def test_edge_faces_for_any_orientation_and_unknown_edges():
 def test_non_manifold_edge_is_input_error():
     faces = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]])
     with pytest.raises(InputError, match="non-manifold"):
-        metrics.edges_from_faces(faces)
+        topology.edges_from_faces(faces)
 
 
 # --------------------------------------------------------------------------- fold angles
@@ -260,7 +262,7 @@ def test_non_manifold_edge_is_input_error():
 def test_valley_hinge_is_positive_and_mountain_negative(degrees):
     for sign in (1, -1):
         folded, _, faces = hinge(sign * math.radians(degrees))
-        edges, edge_faces = metrics.edges_from_faces(faces)
+        edges, edge_faces = topology.edges_from_faces(faces)
         angles = metrics.fold_angles(folded, faces, edges, edge_faces)
         hinge_edge = np.flatnonzero(edge_faces[:, 1] >= 0)
         assert angles[hinge_edge] == pytest.approx([sign * degrees], abs=1e-10)
@@ -272,7 +274,7 @@ def test_valley_hinge_is_positive_and_mountain_negative(degrees):
 def test_cylinder_rulings_fold_by_the_arc_step():
     sweep, columns = 1.6, 9
     folded, _, faces, _ = cylinder_strip(sweep=sweep, columns=columns)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     angles = metrics.fold_angles(folded, faces, edges, edge_faces)
     kind, _ = kinds_and_curves(edges, edge_faces, columns)
     step = math.degrees(sweep / (columns - 1))
@@ -283,7 +285,7 @@ def test_cylinder_rulings_fold_by_the_arc_step():
 def test_reflected_crease_folds_twice_the_facet_mirror_angle():
     columns = 13
     folded, _, faces, _ = reflected_fold(columns)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     angles = metrics.fold_angles(folded, faces, edges, edge_faces)
     base = base_curve(np.linspace(-1.0, 1.0, columns))
     chords = np.diff(base, axis=0)
@@ -300,7 +302,7 @@ def test_reflected_crease_folds_twice_the_facet_mirror_angle():
 def test_reflected_rulings_fold_by_the_turning_of_the_section():
     columns = 13
     folded, _, faces, _ = reflected_fold(columns)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     angles = metrics.fold_angles(folded, faces, edges, edge_faces)
     base = base_curve(np.linspace(-1.0, 1.0, columns))
     chords = np.diff(base, axis=0)
@@ -325,7 +327,7 @@ def test_assign_mountain_valley():
 
 def test_edge_length_drift_of_a_scaled_pattern():
     folded, flat, faces, _ = cylinder_strip()
-    edges, _ = metrics.edges_from_faces(faces)
+    edges, _ = topology.edges_from_faces(faces)
     assert metrics.edge_length_drift(folded, flat, edges).max() < 1e-14
     assert np.allclose(metrics.edge_length_drift(folded, 1.01 * flat, edges), 0.01, atol=1e-12)
 
@@ -354,7 +356,7 @@ def test_clockwise_faces_counts_flipped_faces():
     flipped = faces.copy()
     flipped[[1, 5]] = flipped[[1, 5], ::-1]
     assert metrics.clockwise_faces(flat, flipped) == 2
-    assert metrics.face_areas_signed(flat, faces).min() > 0
+    assert topology.face_areas_signed(flat, faces).min() > 0
 
 
 # --------------------------------------------------------------------------- design fidelity
@@ -405,10 +407,10 @@ def test_crease_deviation_and_design_coverage_of_the_cylinder():
 def test_untouched_strip_divides_at_equal_arc_length():
     line = np.array([[0, 0, 0], [0.1, 0, 0], [1.0, 0, 0], [3.0, 0, 0]])
     ring = np.array([[0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0]], dtype=float)
-    points = metrics.untouched_strip([line, line + [0, 1, 0]], 4, closed=False)
+    points = untouched_strip([line, line + [0, 1, 0]], 4, closed=False)
     assert np.allclose(points[:4, 0], [0, 1, 2, 3]) and np.allclose(points[4:, 1], 1)
     for curve in (ring, np.vstack([ring, ring[:1]])):
-        assert np.allclose(metrics.untouched_strip([curve], 8, closed=True)[::2], ring)
+        assert np.allclose(untouched_strip([curve], 8, closed=True)[::2], ring)
 
 
 # --------------------------------------------------------------------------- measure and limits
@@ -552,7 +554,7 @@ def test_check_limits_lines():
 def test_metrics_are_invariant_under_rigid_motion(quaternion, shift):
     folded, flat, faces, _ = reflected_fold()
     moved = folded @ rotation(quaternion).T + np.asarray(shift)
-    edges, edge_faces = metrics.edges_from_faces(faces)
+    edges, edge_faces = topology.edges_from_faces(faces)
     angles = metrics.fold_angles(folded, faces, edges, edge_faces)
     assert np.allclose(metrics.fold_angles(moved, faces, edges, edge_faces), angles, atol=1e-9)
     assert np.allclose(metrics.corner_angle_sums(moved, faces), metrics.corner_angle_sums(folded, faces), atol=1e-12)

@@ -14,16 +14,16 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from compas_curvefold.errors import InputError
-from compas_curvefold.nurbs import NurbsCurve
-from compas_curvefold.nurbs import NurbsCurveData
-from compas_curvefold.nurbs import NurbsSurface
-from compas_curvefold.nurbs import NurbsSurfaceData
-from compas_curvefold.nurbs import curve_data_from_rhino
-from compas_curvefold.nurbs import curve_data_to_rhino
-from compas_curvefold.nurbs import interpolate_curve
-from compas_curvefold.nurbs import interpolate_surface
-from compas_curvefold.nurbs import surface_data_from_rhino
-from compas_curvefold.nurbs import surface_data_to_rhino
+from compas_curvefold.geometry.nurbs import NurbsCurve
+from compas_curvefold.geometry.nurbs import NurbsCurveData
+from compas_curvefold.geometry.nurbs import NurbsSurface
+from compas_curvefold.geometry.nurbs import NurbsSurfaceData
+from compas_curvefold.geometry.nurbs import interpolate_curve
+from compas_curvefold.geometry.nurbs import interpolate_surface
+from compas_curvefold.io.rhino.convert import curve_data as rhino_curve_data
+from compas_curvefold.io.rhino.convert import curve_to_rhino
+from compas_curvefold.io.rhino.convert import surface_data
+from compas_curvefold.io.rhino.convert import surface_to_rhino
 
 # --------------------------------------------------------------------------
 # rhino3dm builders (independent of the code under test)
@@ -112,7 +112,7 @@ CURVE_CASES = [
 def test_curve_points_and_derivatives_match_rhino3dm(degree, count, rational, periodic):
     rng = np.random.default_rng(degree * 100 + count + 10 * rational + 1000 * periodic)
     rc = rhino_curve(rng, degree, count, rational, periodic)
-    curve = NurbsCurve(curve_data_from_rhino(rc))
+    curve = NurbsCurve(rhino_curve_data(rc))
     assert curve.domain == pytest.approx((rc.Domain.T0, rc.Domain.T1), abs=1e-15)
     t = np.concatenate([np.linspace(*curve.domain, 41), rng.uniform(*curve.domain, 40)])
     expected_points = np.array([xyz(rc.PointAt(x)) for x in t])
@@ -134,7 +134,7 @@ def test_rhino3dm_point4d_is_homogeneous_and_conversion_is_euclidean():
     corner = circle.Points[1]  # 45-degree corner of the control square, weight sqrt(2)/2
     assert corner.W == pytest.approx(np.sqrt(0.5))
     assert [corner.X, corner.Y] == pytest.approx([2.0 * corner.W, 2.0 * corner.W])
-    data = curve_data_from_rhino(circle)
+    data = rhino_curve_data(circle)
     np.testing.assert_allclose(data.control_points[1], [2.0, 2.0, 0.0], atol=1e-14)
     np.testing.assert_allclose(data.weights[1], np.sqrt(0.5), atol=1e-15)
     radius = np.linalg.norm(NurbsCurve(data).points(np.linspace(*NurbsCurve(data).domain, 101)), axis=1)
@@ -148,10 +148,10 @@ def test_rhino3dm_point4d_is_homogeneous_and_conversion_is_euclidean():
 
 def test_curve_with_non_nurbs_rhino_types():
     line = rhino3dm.LineCurve(rhino3dm.Point3d(0, 0, 0), rhino3dm.Point3d(3, 4, 0))
-    curve = NurbsCurve(curve_data_from_rhino(line))
+    curve = NurbsCurve(rhino_curve_data(line))
     assert curve.length() == pytest.approx(5.0, rel=1e-14)
     with pytest.raises(InputError):
-        curve_data_from_rhino(object())
+        rhino_curve_data(object())
 
 
 # --------------------------------------------------------------------------
@@ -165,7 +165,7 @@ SURFACE_CASES = [((3, 3), (7, 6), True), ((3, 2), (5, 6), False), ((2, 1), (4, 3
 def test_surface_points_normals_derivatives_match_rhino3dm(degrees, counts, rational):
     rng = np.random.default_rng(sum(degrees) * 10 + sum(counts) + rational)
     rs = rhino_surface(rng, degrees, counts, rational)
-    surface = NurbsSurface(surface_data_from_rhino(rs))
+    surface = NurbsSurface(surface_data(rs))
     domains = ((rs.Domain(0).T0, rs.Domain(0).T1), (rs.Domain(1).T0, rs.Domain(1).T1))
     assert surface.domain == domains
     corners = np.array([[a, b] for a in domains[0] for b in domains[1]])
@@ -183,7 +183,7 @@ def test_surface_points_normals_derivatives_match_rhino3dm(degrees, counts, rati
 @pytest.mark.parametrize("degrees,counts,rational", SURFACE_CASES[:2])
 def test_surface_second_derivatives_match_central_differences(degrees, counts, rational):
     rng = np.random.default_rng(7)
-    surface = NurbsSurface(surface_data_from_rhino(rhino_surface(rng, degrees, counts, rational)))
+    surface = NurbsSurface(surface_data(rhino_surface(rng, degrees, counts, rational)))
     uv = random_uv(rng, surface.domain, 30, margin=0.05)
     h = 1e-5
     s, su, sv, suu, suv, svv = surface.derivatives(uv, order=2)
@@ -202,7 +202,7 @@ def test_surface_second_derivatives_match_central_differences(degrees, counts, r
 @pytest.mark.parametrize("degree,count,rational,periodic", [(3, 7, True, False), (2, 6, True, True)])
 def test_curve_derivatives_match_central_differences(degree, count, rational, periodic):
     rng = np.random.default_rng(3)
-    curve = NurbsCurve(curve_data_from_rhino(rhino_curve(rng, degree, count, rational, periodic)))
+    curve = NurbsCurve(rhino_curve_data(rhino_curve(rng, degree, count, rational, periodic)))
     t0, t1 = curve.domain
     knots = np.unique(curve.data.knots)
     t = rng.uniform(t0 + 0.01, t1 - 0.01, 40)
@@ -224,7 +224,7 @@ def test_curve_derivatives_match_central_differences(degree, count, rational, pe
 )
 def test_closest_uv_recovers_points_offset_along_the_normal(degrees, counts, rational):
     rng = np.random.default_rng(11)
-    surface = NurbsSurface(surface_data_from_rhino(rhino_surface(rng, degrees, counts, rational)))
+    surface = NurbsSurface(surface_data(rhino_surface(rng, degrees, counts, rational)))
     uv = random_uv(rng, surface.domain, 300, margin=0.03)
     offsets = rng.uniform(-0.02, 0.02, len(uv))
     points = surface.points(uv) + offsets[:, None] * surface.normals(uv)
@@ -236,7 +236,7 @@ def test_closest_uv_recovers_points_offset_along_the_normal(degrees, counts, rat
 
 def test_closest_uv_clamps_to_the_domain_edge():
     rng = np.random.default_rng(5)
-    surface = NurbsSurface(surface_data_from_rhino(rhino_surface(rng, (3, 3), (6, 6), True)))
+    surface = NurbsSurface(surface_data(rhino_surface(rng, (3, 3), (6, 6), True)))
     (u0, u1), (v0, v1) = surface.domain
     uv = np.column_stack([np.full(20, u1), np.linspace(v0 + 0.2, v1 - 0.2, 20)])
     s, su, sv = surface.derivatives(uv)
@@ -265,7 +265,7 @@ def test_rational_arc_length(radius, angle):
 
 
 def test_full_circle_and_straight_curve_lengths():
-    circle = NurbsCurve(curve_data_from_rhino(rhino3dm.NurbsCurve.CreateFromCircle(rhino3dm.Circle(1.7))))
+    circle = NurbsCurve(rhino_curve_data(rhino3dm.NurbsCurve.CreateFromCircle(rhino3dm.Circle(1.7))))
     assert circle.length() == pytest.approx(2 * np.pi * 1.7, rel=1e-12)
     rng = np.random.default_rng(2)
     direction = np.array([0.3, -0.5, 0.8])
@@ -294,7 +294,7 @@ def chord_deviation(curve, params, samples=24):
 @pytest.mark.parametrize("relative", [1e-4, None])
 def test_polyline_deviation_bound_holds(degree, count, rational, periodic, relative):
     rng = np.random.default_rng(17)
-    curve = NurbsCurve(curve_data_from_rhino(rhino_curve(rng, degree, count, rational, periodic)))
+    curve = NurbsCurve(rhino_curve_data(rhino_curve(rng, degree, count, rational, periodic)))
     size = np.linalg.norm(np.ptp(curve.data.control_points, axis=0))
     tolerance = 1e-7 * size if relative is None else relative * size
     params = curve.polyline_parameters(None if relative is None else tolerance)
@@ -313,7 +313,7 @@ def test_polyline_deviation_bound_holds(degree, count, rational, periodic, relat
 
 
 def test_polyline_of_a_circle_is_within_tolerance_of_the_radius():
-    circle = NurbsCurve(curve_data_from_rhino(rhino3dm.NurbsCurve.CreateFromCircle(rhino3dm.Circle(1.0))))
+    circle = NurbsCurve(rhino_curve_data(rhino3dm.NurbsCurve.CreateFromCircle(rhino3dm.Circle(1.0))))
     polyline = circle.polyline(max_deviation=1e-5)
     mids = 0.5 * (polyline[1:] + polyline[:-1])  # chord midpoints sit at the largest deviation for a circle
     assert np.all(1.0 - np.linalg.norm(mids, axis=1) < 1e-5)
@@ -339,7 +339,7 @@ def test_interpolate_open_curve_round_trip(degree):
     params = chord_parameters(points)
     assert curve.domain == (0.0, 1.0)
     np.testing.assert_allclose(curve.points(params), points, atol=1e-10)
-    rc = curve_data_to_rhino(data)
+    rc = curve_to_rhino(data, rhino3dm)
     assert rc.IsValid and not rc.IsPeriodic
     np.testing.assert_allclose([xyz(rc.PointAt(t)) for t in params], points, atol=1e-10)
 
@@ -358,7 +358,7 @@ def test_interpolate_closed_curve_is_periodic_and_passes_through_points(degree):
     np.testing.assert_allclose(curve.points(params), points, atol=1e-10)
     start, end = curve.derivatives(np.array([0.0, 1.0]), order=degree - 1)[1:].transpose(1, 0, 2)
     np.testing.assert_allclose(start, end, atol=1e-9)  # C^(degree-1) across the seam
-    rc = curve_data_to_rhino(data)
+    rc = curve_to_rhino(data, rhino3dm)
     assert rc.IsValid and rc.IsPeriodic
     np.testing.assert_allclose([xyz(rc.PointAt(t)) for t in params], points, atol=1e-10)
 
@@ -373,7 +373,7 @@ def test_interpolate_surface_round_trip():
     uu, vv = np.meshgrid(pu, pv, indexing="ij")
     uv = np.column_stack([uu.ravel(), vv.ravel()])
     np.testing.assert_allclose(surface.points(uv), grid.reshape(-1, 3), atol=1e-10)
-    rs = surface_data_to_rhino(data)
+    rs = surface_to_rhino(data, rhino3dm)
     assert rs.IsValid
     np.testing.assert_allclose([xyz(rs.PointAt(a, b)) for a, b in uv], grid.reshape(-1, 3), atol=1e-10)
 
@@ -414,13 +414,13 @@ def test_round_trip_through_a_3dm_file(tmp_path):
         rhino_curve(rng, 3, 6, False, False),
     ]
     surfaces = [rhino_surface(rng, (3, 2), (6, 4), True), rhino_surface(rng, (3, 3), (5, 5), False)]
-    curve_data = [curve_data_from_rhino(c) for c in curves]
-    surface_data = [surface_data_from_rhino(s) for s in surfaces]
+    curve_datas = [rhino_curve_data(c) for c in curves]
+    surface_datas = [surface_data(s) for s in surfaces]
     model = rhino3dm.File3dm()
-    for data in curve_data:
-        model.Objects.AddCurve(curve_data_to_rhino(data))
-    for data in surface_data:
-        model.Objects.AddSurface(surface_data_to_rhino(data))
+    for data in curve_datas:
+        model.Objects.AddCurve(curve_to_rhino(data, rhino3dm))
+    for data in surface_datas:
+        model.Objects.AddSurface(surface_to_rhino(data, rhino3dm))
     path = tmp_path / "round_trip.3dm"
     assert model.Write(str(path), 8)
     back = rhino3dm.File3dm.Read(str(path))
@@ -428,16 +428,16 @@ def test_round_trip_through_a_3dm_file(tmp_path):
     back_curves = [g for g in geometry if isinstance(g, rhino3dm.NurbsCurve)]
     back_surfaces = [g for g in geometry if isinstance(g, rhino3dm.NurbsSurface)]
     assert len(back_curves) == 3 and len(back_surfaces) == 2
-    for original, rc, data in zip(curves, back_curves, curve_data):
-        read = curve_data_from_rhino(rc)
+    for original, rc, data in zip(curves, back_curves, curve_datas):
+        read = rhino_curve_data(rc)
         assert read.degree == data.degree and read.periodic == data.periodic == original.IsPeriodic
         np.testing.assert_allclose(read.control_points, data.control_points, rtol=0, atol=1e-14)
         np.testing.assert_allclose(read.weights, data.weights, rtol=0, atol=1e-15)
         np.testing.assert_array_equal(read.knots, data.knots)
         t = np.linspace(*NurbsCurve(read).domain, 17)
         np.testing.assert_allclose([xyz(original.PointAt(x)) for x in t], NurbsCurve(read).points(t), atol=1e-10)
-    for original, rs, data in zip(surfaces, back_surfaces, surface_data):
-        read = surface_data_from_rhino(rs)
+    for original, rs, data in zip(surfaces, back_surfaces, surface_datas):
+        read = surface_data(rs)
         assert (read.degree_u, read.degree_v) == (data.degree_u, data.degree_v)
         np.testing.assert_allclose(read.control_points, data.control_points, rtol=0, atol=1e-14)
         np.testing.assert_allclose(read.weights, data.weights, rtol=0, atol=1e-15)

@@ -31,6 +31,7 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from compas_curvefold.errors import InputError
+from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.io.drawing import boundary_loops
 from compas_curvefold.io.drawing import chain_edges
 from compas_curvefold.io.drawing import crease_runs
@@ -38,15 +39,14 @@ from compas_curvefold.io.dxf import write_dxf
 from compas_curvefold.io.html import write_report_html
 from compas_curvefold.io.preview import angle_sum_deviation
 from compas_curvefold.io.preview import write_preview_png
-from compas_curvefold.io.rhino_result import write_result_3dm
+from compas_curvefold.io.rhino.write import write_result_3dm
+from compas_curvefold.io.sheets import sheets_summary
+from compas_curvefold.io.sheets import split_into_sheets
+from compas_curvefold.io.sheets import write_sheets_dxf
+from compas_curvefold.io.sheets import write_sheets_svg
 from compas_curvefold.io.svg import MARGIN_MM
 from compas_curvefold.io.svg import USER_UNITS_PER_MM
 from compas_curvefold.io.svg import write_svg
-from compas_curvefold.nurbs import NurbsSurfaceData
-from compas_curvefold.sheets import sheets_summary
-from compas_curvefold.sheets import split_into_sheets
-from compas_curvefold.sheets import write_sheets_dxf
-from compas_curvefold.sheets import write_sheets_svg
 
 SVG = "{http://www.w3.org/2000/svg}"
 NPM_RHINO3DM = "8.35.0"

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from compas_curvefold.errors import InputError
-from compas_curvefold.pattern import concentric_arcs
-from compas_curvefold.pattern import concentric_rings
-from compas_curvefold.pattern import crease_pattern
-from compas_curvefold.pattern import flow_along_surface
-from compas_curvefold.pattern import parallel_waves
+from compas_curvefold.geometry.pattern import concentric_arcs
+from compas_curvefold.geometry.pattern import concentric_rings
+from compas_curvefold.geometry.pattern import crease_pattern
+from compas_curvefold.geometry.pattern import flow_along_surface
+from compas_curvefold.geometry.pattern import parallel_waves
 
 
 class Plane:

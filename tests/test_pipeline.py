@@ -7,13 +7,13 @@ reader as ``curvefold run``, folded at the default settings and measured.
 import numpy as np
 import pytest
 
-from compas_curvefold.cases import write_case_3dm
 from compas_curvefold.io.fold import read_fold
 from compas_curvefold.io.fold import validate_fold
 from compas_curvefold.io.fold import write_fold
-from compas_curvefold.metrics import check_limits
-from compas_curvefold.pipeline import fold
-from compas_curvefold.pipeline import model_from_3dm
+from compas_curvefold.io.rhino.write import write_case_3dm
+from compas_curvefold.metrics.limits import check_limits
+from compas_curvefold.pipeline.fold import fold
+from compas_curvefold.pipeline.model import model_from_3dm
 
 CASES = ["hypar-waves", "saddle-waves", "bump-rings", "bump-arcs", "saddle-bump-arcs", "cylinder-waves"]
 DIVISIONS = 24
@@ -24,7 +24,7 @@ def folded(request, tmp_path_factory):
     path = tmp_path_factory.mktemp(request.param) / f"{request.param}.3dm"
     write_case_3dm(request.param, str(path))
     model = model_from_3dm(str(path))
-    return request.param, model, fold(model, divisions=DIVISIONS)
+    return request.param, model, fold(model, divisions=DIVISIONS, mode="kangaroo")
 
 
 def test_every_limit_of_the_kangaroo_mode_is_met(folded):

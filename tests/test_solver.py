@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from compas_curvefold import goals
-from compas_curvefold.solver import KangarooSolver
-from compas_curvefold.solver import Ramp
-from compas_curvefold.solver import run
-from compas_curvefold.solver import zombie
+from compas_curvefold.kangaroo import goals
+from compas_curvefold.kangaroo.solver import KangarooSolver
+from compas_curvefold.kangaroo.solver import Ramp
+from compas_curvefold.kangaroo.solver import run
+from compas_curvefold.kangaroo.solver import zombie
 
 
 def test_one_step_is_the_weighted_average_of_the_moves():

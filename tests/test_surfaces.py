@@ -8,16 +8,16 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from compas_curvefold.errors import InputError
-from compas_curvefold.nurbs import NurbsSurface
-from compas_curvefold.nurbs import surface_data_from_rhino
-from compas_curvefold.nurbs import surface_data_to_rhino
-from compas_curvefold.surfaces import HyparSurface
-from compas_curvefold.surfaces import NurbsTargetSurface
-from compas_curvefold.surfaces import bump
-from compas_curvefold.surfaces import cylinder
-from compas_curvefold.surfaces import saddle
-from compas_curvefold.surfaces import saddle_bump
-from compas_curvefold.surfaces import surface_from_name
+from compas_curvefold.geometry.nurbs import NurbsSurface
+from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.geometry.surfaces import NurbsTargetSurface
+from compas_curvefold.geometry.surfaces import bump
+from compas_curvefold.geometry.surfaces import cylinder
+from compas_curvefold.geometry.surfaces import saddle
+from compas_curvefold.geometry.surfaces import saddle_bump
+from compas_curvefold.geometry.surfaces import surface_from_name
+from compas_curvefold.io.rhino.convert import surface_data
+from compas_curvefold.io.rhino.convert import surface_to_rhino
 
 NAMES = ["hypar", "saddle", "bump", "saddle_bump", "cylinder"]
 
@@ -92,7 +92,7 @@ def test_hypar_to_nurbs_is_exact(form):
     np.testing.assert_allclose(nurbs.points(uv), hypar.points(uv), rtol=0, atol=1e-12)
     for ours, exact in zip(nurbs.derivatives(uv, order=2), hypar.derivatives(uv, order=2)):
         np.testing.assert_allclose(ours, exact, rtol=0, atol=1e-12)
-    rs = surface_data_to_rhino(data)  # an independent evaluator agrees
+    rs = surface_to_rhino(data, rhino3dm)  # an independent evaluator agrees
     np.testing.assert_allclose([xyz(rs.PointAt(u, v)) for u, v in uv[:50]], hypar.points(uv[:50]), atol=1e-12)
 
 
@@ -202,7 +202,7 @@ def test_cylinder_is_exact_and_rational():
     ends = surface.points(np.array([[0, 0], [1, 1], [0.5, 0.5]]))
     np.testing.assert_allclose(ends[:2, [0, 2]], [[-size / 2, 0], [size / 2, 0]], atol=1e-15)
     assert ends[2, 2] == pytest.approx(radius + centre_z, abs=1e-15)
-    rs = surface_data_to_rhino(data)
+    rs = surface_to_rhino(data, rhino3dm)
     uv = grid_uv(5)
     np.testing.assert_allclose([xyz(rs.PointAt(u, v)) for u, v in uv], surface.points(uv), atol=1e-12)
 
@@ -271,12 +271,12 @@ def test_unknown_name_lists_the_valid_ones():
 def test_to_nurbs_survives_a_3dm_file(name, tmp_path):
     surface = surface_from_name(name)
     model = rhino3dm.File3dm()
-    model.Objects.AddSurface(surface_data_to_rhino(surface.to_nurbs()))
+    model.Objects.AddSurface(surface_to_rhino(surface.to_nurbs(), rhino3dm))
     path = tmp_path / f"{name}.3dm"
     assert model.Write(str(path), 8)
     geometry = [obj.Geometry for obj in rhino3dm.File3dm.Read(str(path)).Objects]
     assert len(geometry) == 1 and isinstance(geometry[0], rhino3dm.NurbsSurface)
-    back = NurbsTargetSurface(surface_data_from_rhino(geometry[0]), name=name)
+    back = NurbsTargetSurface(surface_data(geometry[0]), name=name)
     uv = grid_uv(9)
     np.testing.assert_allclose(back.points(uv), surface.points(uv), rtol=0, atol=1e-12)
     np.testing.assert_allclose([xyz(geometry[0].PointAt(u, v)) for u, v in uv], surface.points(uv), atol=1e-12)

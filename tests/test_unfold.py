@@ -3,18 +3,17 @@
 import numpy as np
 import pytest
 
-from compas_curvefold.curves import CreaseCurve
 from compas_curvefold.errors import InputError
-from compas_curvefold.mesh import strip_mesh
-from compas_curvefold.metrics import clockwise_faces
-from compas_curvefold.metrics import edge_length_drift
-from compas_curvefold.metrics import flat_overlaps
-from compas_curvefold.unfold import UnfoldSettings
-from compas_curvefold.unfold import boundary_loops
-from compas_curvefold.unfold import central_face
-from compas_curvefold.unfold import hinges
-from compas_curvefold.unfold import lay_out_faces
-from compas_curvefold.unfold import unfold
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+from compas_curvefold.kangaroo.unfold import unfold
+from compas_curvefold.mesh.layout import central_face
+from compas_curvefold.mesh.layout import lay_out_faces
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.mesh.topology import hinges
+from compas_curvefold.metrics.measures import clockwise_faces
+from compas_curvefold.metrics.measures import edge_length_drift
+from compas_curvefold.metrics.measures import flat_overlaps
 
 
 def cylinder_strips(closed=False, curves=4, divisions=12, radius=0.7):
@@ -64,10 +63,10 @@ def test_a_mirrored_start_is_turned_counter_clockwise():
 
 def test_boundary_loops_walk_the_sheet_outline():
     open_mesh = cylinder_strips(curves=3, divisions=4)
-    (loop,) = boundary_loops(open_mesh)
+    (loop,) = open_mesh.boundary_loops()
     assert len(loop) == len(set(loop.tolist())) == 2 * 5 + 2 * 1
     ring_mesh = cylinder_strips(closed=True, curves=3, divisions=6)
-    outer, hole = boundary_loops(ring_mesh)
+    outer, hole = ring_mesh.boundary_loops()
     assert len(outer) == len(hole) == 6
 
 

@@ -1,1 +1,1 @@
-"""Readers and writers: .3dm (rhino3dm), FOLD, report.json and fabrication files."""
+"""Readers and writers of every file format, the output folder's writer registry."""

@@ -1,6 +1,6 @@
 """The flat pattern as drawing primitives, shared by the SVG, DXF, sheet and .3dm writers.
 
-A :class:`~compas_curvefold.result.FoldResult` stores its pattern as edges.
+A :class:`~compas_curvefold.pipeline.fold.FoldResult` stores its pattern as edges.
 Writers need it as a maker reads it: closed boundary loops (the outer loop and,
 for ring patterns, the hole), each crease curve as one polyline per
 mountain/valley run, and the rulings.  All functions here work on vertex

@@ -30,6 +30,8 @@ from compas_curvefold.io.drawing import mm_per_unit
 from compas_curvefold.io.drawing import ruling_edges
 
 LINETYPE_SCALE = 4.0
+
+
 LAYERS = {
     "CUT": {"color": 7, "linetype": "Continuous"},
     "SCORE_MOUNTAIN": {"color": 6, "linetype": "DASHDOT"},
@@ -37,9 +39,17 @@ LAYERS = {
     "RULINGS": {"color": 8, "linetype": "Continuous"},
     "NOTES": {"color": 8, "linetype": "Continuous"},
 }
+
+
 NOT_CUT = ("RULINGS", "NOTES", "FRAME")
+
+
 OFF = ("RULINGS",)
+
+
 SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY"}
+
+
 LEGEND = (
     "CUT: cut through (outer boundary{holes}).",
     "SCORE_MOUNTAIN (dash-dot): mountain folds as seen on this face; score on this face.",

@@ -19,7 +19,6 @@ same arrays bit for bit.
 """
 
 import json
-import math
 import os
 import uuid
 
@@ -27,15 +26,17 @@ import numpy as np
 
 from compas_curvefold import __version__
 from compas_curvefold.errors import InputError
-from compas_curvefold.metrics import assign_mountain_valley
-from compas_curvefold.metrics import check_limits
-from compas_curvefold.metrics import edge_faces_for
-from compas_curvefold.metrics import fold_angles
-from compas_curvefold.metrics import measure
-from compas_curvefold.metrics import untouched_baseline
-from compas_curvefold.result import FoldResult
+from compas_curvefold.io.report_json import _plain
+from compas_curvefold.mesh.topology import edge_faces_for
+from compas_curvefold.metrics.harness import measure
+from compas_curvefold.metrics.harness import untouched_baseline
+from compas_curvefold.metrics.limits import check_limits
+from compas_curvefold.metrics.measures import assign_mountain_valley
+from compas_curvefold.metrics.measures import fold_angles
+from compas_curvefold.pipeline.fold import FoldResult
 
 FILE_SPEC = 1.2
+
 
 # rhino3dm UnitSystem names -> FOLD frame_unit.
 FOLD_UNITS = {
@@ -48,28 +49,18 @@ FOLD_UNITS = {
     "Points": "pt",
 }
 
+
 CREASE_PATTERN_ATTRIBUTES = ["2D", "manifold", "orientable", "nonSelfIntersecting", "noCuts", "noJoins"]
+
+
 FOLDED_FORM_ATTRIBUTES = ["3D", "manifold", "orientable", "noCuts", "noJoins"]
+
 
 # Edge kind of a foreign file's edge, from its assignment.
 _KIND_OF_ASSIGNMENT = {"B": "boundary", "M": "crease", "V": "crease"}
+
+
 _FIX = "give a FOLD file with a crease pattern and a foldedForm frame, such as pattern.fold from curvefold run"
-
-
-# --------------------------------------------------------------------------- writing
-
-
-def _plain(value):
-    """A JSON-ready copy of a report value: numpy to Python types, non-finite floats to None."""
-    if isinstance(value, dict):
-        return {str(key): _plain(item) for key, item in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(item) for item in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def fold_document(result, creator=f"compas_curvefold {__version__}"):
@@ -77,7 +68,7 @@ def fold_document(result, creator=f"compas_curvefold {__version__}"):
 
     Parameters
     ----------
-    result : compas_curvefold.result.FoldResult
+    result : compas_curvefold.pipeline.fold.FoldResult
         The result.
     creator : str
         ``file_creator``.
@@ -125,7 +116,7 @@ def write_fold(path, result, creator=f"compas_curvefold {__version__}"):
     ----------
     path : str or os.PathLike
         The ``.fold`` file to write; its folder must exist.
-    result : compas_curvefold.result.FoldResult
+    result : compas_curvefold.pipeline.fold.FoldResult
         The result.
     creator : str
         ``file_creator``.
@@ -146,9 +137,6 @@ def write_fold(path, result, creator=f"compas_curvefold {__version__}"):
     finally:
         if os.path.exists(temporary):
             os.remove(temporary)
-
-
-# --------------------------------------------------------------------------- reading
 
 
 def _load_document(path):
@@ -319,7 +307,7 @@ def read_fold(path):
 
     Returns
     -------
-    compas_curvefold.result.FoldResult
+    compas_curvefold.pipeline.fold.FoldResult
 
     Raises
     ------
@@ -360,6 +348,3 @@ def validate_fold(path):
     report = {"mode": mode}
     report.update(measure(result, untouched_baseline(result)))
     return report, check_limits(report, mode)
-
-
-__all__ = ["FOLD_UNITS", "fold_document", "read_fold", "validate_fold", "write_fold"]

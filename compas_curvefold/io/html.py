@@ -16,15 +16,15 @@ import math
 import numbers
 from pathlib import Path
 
-from compas_curvefold.metrics import LIMITS
+from compas_curvefold.metrics.limits import LIMITS
+from compas_curvefold.metrics.limits import PASSES
 
 MIME = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".gif": "image/gif", ".svg": "image/svg+xml"}
-PASSES = {
-    ">=": lambda value, limit: value >= limit,
-    "<=": lambda value, limit: value <= limit,
-    "==": lambda value, limit: value == limit,
-}
+
+
 SHORT_LIST = 4
+
+
 STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; padding: 0 1em; }
 h1 { font-size: 1.6em; } h2 { font-size: 1.2em; margin-top: 2em; border-bottom: 1px solid #ccc; }

@@ -27,12 +27,18 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-from compas_curvefold.metrics import corner_angle_sums
+from compas_curvefold.metrics.measures import corner_angle_sums
 
 COLOURMAP = "YlOrRd"
+
+
 COUNTERS = ("iteration", "iterations")
+
+
 # Bookkeeping series of a solve's history: which level, start or phase a step belongs to, and when.
 BOOKKEEPING = ("divisions", "start", "phase", "seconds", "damping")
+
+
 LINE_COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "ruling": "#e6c800"}
 
 

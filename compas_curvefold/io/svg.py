@@ -2,7 +2,7 @@
 
 Colours: boundary ``#000000``, mountain ``#ff0000``, valley ``#0000ff``,
 rulings ``#ffff00`` (Origami Simulator's facet lines, whatever their small
-fold angle's sign).  Every fold line carries ``opacity`` = \\|fold angle\\| / 180
+fold angle's sign).  Every fold line carries ``opacity`` = \|fold angle\| / 180
 and ``stroke-opacity="1"``, which Origami Simulator multiplies into the target
 angle.
 
@@ -39,8 +39,14 @@ from compas_curvefold.io.drawing import mm_per_unit
 from compas_curvefold.io.drawing import ruling_edges
 
 SVG_NS = "http://www.w3.org/2000/svg"
+
+
 MARGIN_MM = 5.0
+
+
 USER_UNITS_PER_MM = 100.0
+
+
 COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "ruling": "#ffff00"}
 
 

@@ -17,9 +17,9 @@ Returns:
 import Grasshopper
 import Rhino.Geometry as rg
 
-from compas_curvefold import conversions
-from compas_curvefold.errors import InputError
-from compas_curvefold.pattern import crease_pattern
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import crease_pattern
+from compas_curvefold.grasshopper import exchange as conversions
 
 # The inputs that shape each family; the others do not apply to it.
 FAMILY_OPTIONS = {"waves": ("amplitude", "periods"), "rings": ("hole",), "arcs": ("sweep",)}

@@ -13,7 +13,7 @@ Kangaroo's Planarize (ramped up), OnCurve, EqualLength and Anchor goals, as in t
         on_curve: OnCurve strength (default 1).
         equal_length: EqualLength strength (default 1).
         anchor: Anchor strength on the crease ends (default 10000).
-        mode: Solve mode (default kangaroo).
+        mode: Solve mode (default exact).
         surface: Target surface the creases were drawn on (optional).
     Returns:
         folded: The folded strip mesh (COMPAS mesh) for Unfold, Validate and Export.
@@ -26,10 +26,10 @@ Kangaroo's Planarize (ramped up), OnCurve, EqualLength and Anchor goals, as in t
 import Grasshopper
 import Rhino.Geometry as rg
 
-from compas_curvefold import conversions
-from compas_curvefold.develop import DevelopSettings
-from compas_curvefold.errors import InputError
-from compas_curvefold.metrics import corner_angle_sums
+from compas_curvefold.grasshopper import DevelopSettings
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import corner_angle_sums
+from compas_curvefold.grasshopper import exchange as conversions
 
 
 class DevelopableStrips(Grasshopper.Kernel.GH_ScriptInstance):

@@ -14,10 +14,10 @@ Returns:
 
 import Grasshopper
 
-from compas_curvefold import conversions
-from compas_curvefold.errors import InputError
-from compas_curvefold.pipeline import default_writers
-from compas_curvefold.pipeline import write_outputs
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import default_writers
+from compas_curvefold.grasshopper import exchange as conversions
+from compas_curvefold.grasshopper import write_outputs
 
 
 def writers(formats):

@@ -12,9 +12,9 @@ Returns:
 import Grasshopper
 import Rhino.Geometry as rg
 
-from compas_curvefold import conversions
-from compas_curvefold.errors import InputError
-from compas_curvefold.pattern import flow_along_surface
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import exchange as conversions
+from compas_curvefold.grasshopper import flow_along_surface
 
 
 class FlowAlongSurface(Grasshopper.Kernel.GH_ScriptInstance):

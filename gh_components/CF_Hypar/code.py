@@ -12,9 +12,9 @@ Returns:
 import Grasshopper
 import Rhino.Geometry as rg
 
-from compas_curvefold import conversions
-from compas_curvefold.errors import InputError
-from compas_curvefold.surfaces import HyparSurface
+from compas_curvefold.grasshopper import HyparSurface
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import exchange as conversions
 
 
 class Hypar(Grasshopper.Kernel.GH_ScriptInstance):

@@ -23,9 +23,9 @@ Kangaroo's OnPlane, Length, Hinge and OnCurve goals with the Zombie solver, as i
 import Grasshopper
 import Rhino.Geometry as rg
 
-from compas_curvefold import conversions
-from compas_curvefold.errors import InputError
-from compas_curvefold.unfold import UnfoldSettings
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import UnfoldSettings
+from compas_curvefold.grasshopper import exchange as conversions
 
 
 class Unfold(Grasshopper.Kernel.GH_ScriptInstance):

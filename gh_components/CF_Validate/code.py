@@ -16,10 +16,10 @@ Returns:
 import Grasshopper
 import Rhino.Geometry as rg
 
-from compas_curvefold import conversions
-from compas_curvefold.errors import InputError
-from compas_curvefold.io.preview import angle_sum_deviation
-from compas_curvefold.metrics import check_limits
+from compas_curvefold.grasshopper import InputError
+from compas_curvefold.grasshopper import angle_sum_deviation
+from compas_curvefold.grasshopper import check_limits
+from compas_curvefold.grasshopper import exchange as conversions
 
 
 class Validate(Grasshopper.Kernel.GH_ScriptInstance):

@@ -17,18 +17,20 @@ import numpy as np
 import pytest
 import rhino3dm
 
-from compas_curvefold import nurbs
-from compas_curvefold.conversions import target_surface
-from compas_curvefold.develop import DevelopSettings
+from compas_curvefold.geometry import nurbs
+from compas_curvefold.geometry.pattern import parallel_waves
+from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.grasshopper.exchange import target_surface
 from compas_curvefold.io.fold import read_fold
-from compas_curvefold.metrics import angle_defects
-from compas_curvefold.pattern import parallel_waves
-from compas_curvefold.pipeline import MODES
-from compas_curvefold.pipeline import default_writers
-from compas_curvefold.pipeline import fold
-from compas_curvefold.pipeline import model_from_pattern
-from compas_curvefold.surfaces import HyparSurface
-from compas_curvefold.unfold import UnfoldSettings
+from compas_curvefold.io.outputs import default_writers
+from compas_curvefold.io.rhino.convert import curve_to_rhino
+from compas_curvefold.io.rhino.convert import surface_to_rhino
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+from compas_curvefold.metrics.measures import angle_defects
+from compas_curvefold.pipeline.fold import MODES
+from compas_curvefold.pipeline.fold import fold
+from compas_curvefold.pipeline.model import model_from_pattern
 
 GH_COMPONENTS = Path(__file__).resolve().parents[2] / "gh_components"
 COMPONENTS = sorted(p.name for p in GH_COMPONENTS.iterdir() if (p / "metadata.json").exists())
@@ -142,6 +144,7 @@ def chain(gh_module):
         creases=runs["CF_FlowAlongSurface"]["creases"],
         divisions=DIVISIONS,
         iterations=ITERATIONS,
+        mode="kangaroo",
     )
     folded = runs["CF_DevelopableStrips"]["folded"]
     runs["CF_Unfold"] = gh_module.run("CF_Unfold", folded=folded, max_iterations=MAX_ITERATIONS)
@@ -182,7 +185,7 @@ def test_chain_report_equals_the_pipeline(chain, reference):
 
 
 def test_chain_meshes_equal_the_pipeline(chain, reference):
-    from compas_curvefold.conversions import strip_from_compas
+    from compas_curvefold.grasshopper.exchange import strip_from_compas
 
     folded, _ = strip_from_compas(chain["CF_DevelopableStrips"]["folded"])
     flat, _ = strip_from_compas(chain["CF_Unfold"]["flat"])
@@ -289,7 +292,7 @@ def test_rings_fold_into_an_annulus(gh):
     pattern = gh.run("CF_CreasePattern", family="rings", count=4, hole=0.4)
     surface = gh.run("CF_Hypar", size=2.0, height=0.2)["surface"]
     creases = gh.run("CF_FlowAlongSurface", curves=pattern["curves"], surface=surface)["creases"]
-    developed = gh.run("CF_DevelopableStrips", creases=creases, divisions=12, iterations=30)
+    developed = gh.run("CF_DevelopableStrips", creases=creases, divisions=12, iterations=30, mode="kangaroo")
     assert len(developed["mesh"].Vertices) == 4 * 12 and len(developed["rulings"]) == 3 * 12
     flat = gh.run("CF_Unfold", folded=developed["folded"], max_iterations=50)
     assert flat.component.errors() == []
@@ -299,12 +302,12 @@ def test_rings_fold_into_an_annulus(gh):
 
 def test_nurbs_creases_and_a_brep_surface(gh):
     surface = HyparSurface(SIZE, HEIGHT)
-    brep = rhino3dm.Brep.CreateFromSurface(nurbs.surface_data_to_rhino(surface.to_nurbs()))
+    brep = rhino3dm.Brep.CreateFromSurface(surface_to_rhino(surface.to_nurbs(), rhino3dm))
     pattern = gh.run("CF_CreasePattern", count=3, amplitude=0.03)["curves"]
     smooth = []
     for curve in pattern:
         points = np.array([[p.X, p.Y, p.Z] for p in (curve.Point(i) for i in range(0, curve.PointCount, 64))])
-        smooth.append(nurbs.curve_data_to_rhino(nurbs.interpolate_curve(points, degree=3)))
+        smooth.append(curve_to_rhino(nurbs.interpolate_curve(points, degree=3), rhino3dm))
     creases = gh.run("CF_FlowAlongSurface", curves=smooth, surface=brep)["creases"]
     assert len(creases) == 3
     developed = gh.run("CF_DevelopableStrips", creases=list(reversed(creases)), divisions=8, iterations=20)

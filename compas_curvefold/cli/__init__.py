@@ -1,0 +1,1 @@
+"""The ``curvefold`` command."""

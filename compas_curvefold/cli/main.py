@@ -1,0 +1,135 @@
+"""The ``curvefold`` command (DESIGN.md §4 "CLI").
+
+Exit codes: 0 success, 1 validation failed, 2 bad input (one line
+``error: ...`` on stderr, no traceback, nothing written).
+"""
+
+import argparse
+import sys
+
+from compas_curvefold import __version__
+from compas_curvefold.cli.cases import _cases
+from compas_curvefold.cli.run import _demo
+from compas_curvefold.cli.run import _printer
+from compas_curvefold.cli.run import _run
+from compas_curvefold.cli.validate import _validate
+from compas_curvefold.errors import InputError
+from compas_curvefold.pipeline.cases import REFERENCE
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one ``error:`` line with exit code 2."""
+
+    def error(self, message):
+        raise InputError(f"{message}; see 'curvefold {self.prog.split()[-1]} --help'")
+
+
+def _whole_number(least, example):
+    """An argparse type: a whole number >= ``least``."""
+
+    def convert(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number; give e.g. {example}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"{value} is too small; give at least {least}")
+        return value
+
+    return convert
+
+
+def _scale(text):
+    """An argparse type: a model scale as "1:20" or a number (0.05)."""
+    try:
+        if ":" in text:
+            model, real = (float(v) for v in text.split(":"))
+            value = model / real
+        else:
+            value = float(text)
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a scale; give e.g. 1:20 or 0.05") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a positive scale; give e.g. 1:20")
+    return value
+
+
+def _sheet(text):
+    """An argparse type: a sheet size "600x400" in millimetres."""
+    try:
+        width, height = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a sheet size; give width x height in mm, e.g. 600x400"
+        ) from None
+    if not (width > 0 and height > 0):
+        raise argparse.ArgumentTypeError(f"sheet {text!r} has no area; give e.g. 600x400")
+    return width, height
+
+
+def _build_parser():
+    parser = _Parser(prog="curvefold", description="Curved-crease folding on freeform surfaces.")
+    parser.add_argument("--version", action="version", version=f"compas_curvefold {__version__}")
+    commands = parser.add_subparsers(dest="command", parser_class=_Parser)
+
+    def solve_options(p):
+        p.add_argument("--out", default=None, help="output folder (default: ./curvefold-<name>)")
+        p.add_argument(
+            "--mode", default="exact", help="exact (exactly developable, default) or kangaroo (the paper's goals)"
+        )
+        p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
+        p.add_argument(
+            "--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations (kangaroo mode)"
+        )
+        p.add_argument("--scale", type=_scale, default=1.0, help="model scale of the drawings, e.g. 1:20 (default 1:1)")
+        p.add_argument(
+            "--sheet", type=_sheet, default=None, help="split the pattern onto sheets of WxH mm, e.g. 600x400"
+        )
+        p.add_argument("--quiet", action="store_true", help="print only the final table")
+
+    demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
+    demo.add_argument("--case", default=REFERENCE, help="built-in case (see 'curvefold cases')")
+    solve_options(demo)
+    run = commands.add_parser("run", help="a target surface and crease curves from a .3dm file")
+    run.add_argument("input", help="the .3dm file")
+    run.add_argument("--surface-layer", default="surface")
+    run.add_argument("--crease-layer", default="creases")
+    solve_options(run)
+    validate = commands.add_parser("validate", help="re-measure a result from its pattern.fold")
+    validate.add_argument("fold", help="path to pattern.fold")
+    serve = commands.add_parser("serve", help="Hops server for Grasshopper / Rhino.Compute")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=5000)
+    commands.add_parser("cases", help="list the built-in cases")
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the ``curvefold`` command; returns the exit code."""
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        if args.command == "validate":
+            return _validate(args)
+        if args.command == "cases":
+            return _cases()
+        if args.command == "serve":
+            from compas_curvefold.grasshopper.hops.server import serve
+
+            serve(args.host, args.port)
+            return 0
+        say = _printer(args.quiet)
+        return _demo(args, say) if args.command == "demo" else _run(args, say)
+    except InputError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("error: interrupted; nothing more was written", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,157 @@
+"""Settings and result of the exact solve."""
+
+from dataclasses import asdict
+from dataclasses import dataclass
+
+import numpy as np
+
+from compas_curvefold.errors import InputError
+
+
+@dataclass
+class ExactSettings:
+    """Tolerances, weights and limits of the exact solve.
+
+    Attributes
+    ----------
+    planarity_tol : float
+        Largest face planarity accepted (relative, as ``metrics.face_planarity``).
+    angle_tol : float
+        Largest angle defect accepted at an interior vertex, radians; also
+        the tolerance of the ring holonomy (turning in radians, closure
+        relative to the design diagonal).
+    optimise_tol : float
+        Largest scaled constraint residual of the iterates of the SQP phase.
+    objective_tol : float
+        The SQP phase stops when an accepted step lowers the objective by
+        less than this fraction.
+    step_tol : float
+        ... or moves no vertex farther than this fraction of the design diagonal.
+    crease : float
+        Weight of the vertices' distance to their design curves.
+    slide : float
+        Weight of the vertices' displacement along their curves.
+    fairness : float
+        Weight of the second differences of the displacement along the curves.
+    surface : float
+        Weight of the face centres' distance to the target surface (0: off).
+    fold : float
+        Weight of the fold-angle bound: a crease folding by less than
+        ``fold_min`` in its sense (mountain or valley, taken from the pleated
+        start) is pushed to fold further (0: off).
+    fold_min : float
+        Smallest fold angle of a crease, degrees.  Keeping every crease
+        folded keeps the constraints regular (a crease that stops folding
+        is a singular point of planarity and angle sums together).
+    spacing : float
+        Weight of the spacing bound: an edge along a crease shorter than
+        ``spacing_min`` of its length in the untouched mesh is pushed to
+        lengthen (0: off).  Vertices bunching up where they slide collapse
+        quads into triangles, whose planarity is degenerate.
+    spacing_min : float
+        Smallest length of a crease edge, as a fraction of its untouched length.
+    pleat : float
+        Tilt of the strips, degrees, of a second, pleated start (0: only the
+        start as given); the solve keeps whichever start ends closer to the design.
+    convexity : float
+        Smallest sine of a corner angle accepted in a quad (keeps rulings
+        from crossing and quads from folding over).
+    damping : float
+        Initial Levenberg-Marquardt ``mu`` of the SQP phase.
+    regularisation : float
+        ``delta`` of the KKT system's constraint block (raised a thousandfold
+        whenever a factorisation is singular).  Too small a value lets
+        dependent constraints (a crease that stops folding) blow the
+        multipliers up and round-off spoil the step.
+    max_iterations : int
+        Safety limit on the steps of each phase; reaching it in the final
+        projection means the solve did not converge.
+    coarsest : int
+        Divisions of the coarsest level of the solve (see :func:`division_levels`);
+        at least the mesh's divisions: one level.
+    """
+
+    planarity_tol: float = 1e-10
+    angle_tol: float = 1e-10
+    optimise_tol: float = 1e-6
+    objective_tol: float = 1e-3
+    step_tol: float = 1e-9
+    crease: float = 1.0
+    slide: float = 0.1
+    fairness: float = 1e-2
+    surface: float = 0.0
+    fold: float = 1.0
+    fold_min: float = 3.0
+    spacing: float = 1.0
+    spacing_min: float = 0.25
+    pleat: float = 12.0
+    convexity: float = 0.05
+    damping: float = 1.0
+    regularisation: float = 1e-12
+    max_iterations: int = 300
+    coarsest: int = 16
+
+    def check(self):
+        """Raise InputError on settings no solve can use."""
+        positive = ("planarity_tol", "angle_tol", "optimise_tol", "objective_tol", "step_tol", "crease", "damping")
+        for name in positive:
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0):
+                raise InputError(f"{name} is {value}; give a finite value > 0")
+        for name in ("slide", "fairness", "surface", "fold", "spacing", "regularisation"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise InputError(f"{name} is {value}; give a finite value >= 0")
+        if not 0.0 <= self.fold_min < 90.0:
+            raise InputError(f"fold_min is {self.fold_min} degrees; give an angle from 0 to 90 degrees")
+        if not 0.0 <= self.spacing_min < 1.0:
+            raise InputError(f"spacing_min is {self.spacing_min}; give a fraction from 0 to 1")
+        if not 0.0 <= self.pleat < 60.0:
+            raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
+        if not 0.0 <= self.convexity < 1.0:
+            raise InputError(f"convexity is {self.convexity}; give a sine from 0 to 1")
+        if int(self.coarsest) < 3:
+            raise InputError(f"coarsest is {self.coarsest} divisions; give at least 3")
+        if int(self.max_iterations) < 1:
+            raise InputError(f"max_iterations is {self.max_iterations}; give at least 1")
+
+    def as_dict(self):
+        """JSON-ready settings."""
+        return asdict(self)
+
+
+@dataclass
+class ExactResult:
+    """The developable folded mesh, its flat pattern and how the solve went.
+
+    Attributes
+    ----------
+    mesh : StripMesh
+        Same topology as the input, developable vertex positions (model units).
+    flat : (n, 2) float
+        The flat pattern laid out face by face, faces counter-clockwise.
+    history : dict of str -> list of float
+        Per accepted step: ``start`` (0 the start as given, 1 the pleated
+        start), ``iteration``, ``phase`` (0 projection, 1 SQP, 2 final
+        projection; the final projection follows the better start), ``constraint_max`` (largest scaled constraint),
+        ``planarity_max``, ``angle_defect_max``, ``holonomy_max``,
+        ``objective``, ``step`` (largest vertex move / diagonal), ``damping``
+        and ``seconds`` since the start.
+    iterations : int
+        Accepted steps of all phases.
+    converged : bool
+        Every tolerance was met.
+    seconds : float
+    crease_report : list of dict
+        Per design curve (mesh order): ``curve`` (index), ``name``,
+        ``deviation_max`` and ``deviation_rms`` (distance of its vertices to
+        the design curve / design diagonal), worst first.
+    """
+
+    mesh: object
+    flat: np.ndarray
+    history: dict
+    iterations: int
+    converged: bool
+    seconds: float
+    crease_report: list

@@ -1,0 +1,241 @@
+"""The pipeline's stages as Hops components: ``/curvefold/develop``, ``/unfold``, ``/validate``, ``/pipeline``."""
+
+import numpy as np
+import rhino3dm
+
+from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.grasshopper import exchange as cv
+from compas_curvefold.grasshopper.hops.protocol import Endpoint
+from compas_curvefold.grasshopper.hops.protocol import Param
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+from compas_curvefold.mesh.strip import untouched_strip
+from compas_curvefold.metrics.limits import check_limits
+from compas_curvefold.metrics.measures import angle_defects
+from compas_curvefold.metrics.measures import corner_angle_sums
+from compas_curvefold.metrics.measures import face_planarity
+from compas_curvefold.pipeline.fold import DEFAULT_MODE
+from compas_curvefold.pipeline.fold import MODES
+from compas_curvefold.pipeline.fold import fold
+from compas_curvefold.pipeline.model import Model
+
+_CREASES = Param("Curve", "Creases", "C", "Crease curves on the target surface, any order and orientation.", "list")
+
+
+_DIVISIONS = Param("Integer", "Divisions", "N", "Segments along every crease.", optional=True, default=32)
+
+
+_MODE = Param("Text", "Mode", "M", f"Solve mode: {' or '.join(MODES)}.", optional=True, default=DEFAULT_MODE)
+
+
+_ITERATIONS = Param(
+    "Integer", "Iterations", "I", "Iterations of the developable-strip solve.", optional=True, default=2000
+)
+
+
+_MAX_ITERATIONS = Param(
+    "Integer", "MaxIterations", "X", "Most iterations of the unfolding (Zombie) solve.", optional=True, default=20000
+)
+
+
+_SURFACE = Param("Surface", "Surface", "S", "Target surface the creases were drawn on (optional).", optional=True)
+
+
+_FOLDED_IN = Param("Mesh", "Folded", "F", "Folded strip mesh from /curvefold/develop.")
+
+
+_FOLDED_OUT = Param("Mesh", "Folded", "F", "Developable folded quad mesh.")
+
+
+_FLAT = Param("Mesh", "Flat", "P", "Flat pattern: same topology, on World XY.")
+
+
+_REPORT = Param("Text", "Report", "R", "Figures and settings as JSON text.")
+
+
+_MOUNTAIN = Param("Curve", "Mountain", "Mo", "Mountain creases of the flat pattern.", "list")
+
+
+_VALLEY = Param("Curve", "Valley", "Va", "Valley creases of the flat pattern.", "list")
+
+
+def _folded_input(mesh, context):
+    """A Rhino strip mesh as the exchange object of ``conversions``, in the request's units."""
+    return cv.strip_to_compas(cv.strip_from_arrays(*cv.mesh_arrays(mesh)), units=context["units"])
+
+
+def _strip_outputs(mesh):
+    strip, attributes = cv.strip_from_compas(mesh)
+    return strip, attributes, cv.mesh_to_rhino(strip.vertices, strip.faces, rhino3dm)
+
+
+def _develop_report(strip, attributes):
+    """Developability figures of a folded strip mesh against its untouched strip mesh."""
+    untouched = untouched_strip(attributes["design_curves"], strip.n_per_curve, strip.closed)
+    planarity = face_planarity(strip.vertices, strip.faces).max()
+    baseline = face_planarity(untouched, strip.faces).max()
+    defects = angle_defects(strip.vertices, strip.faces)
+    stage = attributes["develop"]
+    return {
+        "mode": attributes["mode"],
+        "vertices": len(strip.vertices),
+        "faces": len(strip.faces),
+        "divisions": attributes["divisions"],
+        "iterations": stage["iterations"],
+        "seconds": stage["seconds"],
+        "planarity_max": planarity,
+        "baseline_planarity_max": baseline,
+        "planarity_gain": baseline / max(planarity, 1e-300),
+        "angle_defect_max": float(np.nanmax(defects)) if np.any(np.isfinite(defects)) else 0.0,
+        "settings": stage["settings"],
+    }
+
+
+def _develop_settings(iterations):
+    return DevelopSettings(iterations=int(iterations))
+
+
+def _unfold_settings(max_iterations):
+    return UnfoldSettings(max_iterations=int(max_iterations))
+
+
+def _unconverged(report):
+    """The warning of a report whose solve did not converge (none when it did)."""
+    if report.get("converged") is not False:
+        return []
+    if report.get("mode") == "kangaroo":
+        return ["the unfolding stopped at MaxIterations before its movement threshold; raise MaxIterations"]
+    return [f"the {report.get('mode')} solve did not converge; the Report gives the figures it reached"]
+
+
+def solve_develop(context, Creases, Divisions, Mode, Iterations, Surface):
+    """``/curvefold/develop``: the creases' strip mesh folded developable."""
+    surface = cv.target_surface(Surface) if Surface is not None else None
+    folded = cv.develop_strips(
+        cv.crease_curves(Creases), Divisions, Mode, _develop_settings(Iterations), surface, context["units"]
+    )
+    strip, attributes, mesh = _strip_outputs(folded)
+    rulings = cv.lines_to_rhino(strip.vertices, strip.edges[strip.edge_kind == "ruling"], rhino3dm)
+    outputs = {
+        "Folded": mesh,
+        "Rulings": rulings,
+        "AngleSums": corner_angle_sums(strip.vertices, strip.faces).tolist(),
+        "Report": cv.json_text(_develop_report(strip, attributes)),
+    }
+    return outputs, []
+
+
+def solve_unfold(context, Folded, Mode, MaxIterations):
+    """``/curvefold/unfold``: the flat pattern of a folded strip mesh."""
+    folded = _folded_input(Folded, context)
+    flat = cv.unfold_strips(folded, Mode, _unfold_settings(MaxIterations))
+    result = cv.result_from_strips(folded, flat)
+    mountain, valley, boundary = cv.pattern_lines(result, rhino3dm)
+    _, _, mesh = _strip_outputs(flat)
+    outputs = {
+        "Flat": mesh,
+        "Mountain": mountain,
+        "Valley": valley,
+        "Boundary": boundary,
+        "Report": cv.json_text(result.report),
+    }
+    return outputs, _unconverged(result.report)
+
+
+def solve_validate(context, Folded, Flat, Creases, Mode):
+    """``/curvefold/validate``: the harness figures of a folded mesh and its flat pattern."""
+    from compas_curvefold.io.preview import angle_sum_deviation  # matplotlib, imported when first needed
+
+    design = [c.points for c in prepare_creases(cv.crease_curves(Creases))] if Creases else None
+    result = cv.result_from_strips(_folded_input(Folded, context), _folded_input(Flat, context), design)
+    report = result.report
+    report["mode"] = Mode
+    failures = check_limits(report, Mode)
+    report.update(passed=not failures, failures=failures)
+    outputs = {
+        "Report": cv.json_text(report),
+        "Deviation": angle_sum_deviation(result).tolist(),
+        "Passed": not failures,
+    }
+    return outputs, [f"limit not met: {line}" for line in failures]
+
+
+def solve_pipeline(context, Creases, Divisions, Mode, Iterations, MaxIterations, Surface):
+    """``/curvefold/pipeline``: the whole run, as ``pipeline.fold``."""
+    surface = cv.target_surface(Surface) if Surface is not None else None
+    model = Model(cv.crease_curves(Creases), surface, context["units"], "hops")
+    result = fold(model, Divisions, Mode, _develop_settings(Iterations), _unfold_settings(MaxIterations))
+    mountain, valley, _ = cv.pattern_lines(result, rhino3dm)
+    report = dict(result.report)
+    failures = check_limits(report, report["mode"])
+    report.update(passed=not failures, failures=failures)
+    outputs = {
+        "Folded": cv.mesh_to_rhino(result.folded, result.faces, rhino3dm),
+        "Flat": cv.mesh_to_rhino(result.flat, result.faces, rhino3dm),
+        "Mountain": mountain,
+        "Valley": valley,
+        "Report": cv.json_text(report),
+    }
+    return outputs, _unconverged(report)
+
+
+def endpoints():
+    """The server's components, in listing order."""
+    return [
+        Endpoint(
+            "/curvefold/develop",
+            "CurveFold Develop",
+            "CFDevelop",
+            "Developable folded strip mesh between crease curves (Planarize, OnCurve, EqualLength, Anchor).",
+            [_CREASES, _DIVISIONS, _MODE, _ITERATIONS, _SURFACE],
+            [
+                _FOLDED_OUT,
+                Param("Curve", "Rulings", "L", "Line elements across the strips.", "list"),
+                Param("Number", "AngleSums", "A", "Sum of corner angles at every vertex, radians.", "list"),
+                _REPORT,
+            ],
+            solve_develop,
+        ),
+        Endpoint(
+            "/curvefold/unfold",
+            "CurveFold Unfold",
+            "CFUnfold",
+            "Flat pattern of a folded strip mesh (OnPlane, Length, Hinge, OnCurve; Zombie solver).",
+            [_FOLDED_IN, _MODE, _MAX_ITERATIONS],
+            [
+                _FLAT,
+                _MOUNTAIN,
+                _VALLEY,
+                Param("Curve", "Boundary", "B", "Boundary loops, outer first.", "list"),
+                _REPORT,
+            ],
+            solve_unfold,
+        ),
+        Endpoint(
+            "/curvefold/validate",
+            "CurveFold Validate",
+            "CFValidate",
+            "Developability, isometry and fidelity figures of a folded mesh and its flat pattern, judged.",
+            [
+                _FOLDED_IN,
+                Param("Mesh", "Flat", "P", "Flat pattern from /curvefold/unfold."),
+                Param("Curve", "Creases", "C", "Design crease curves, for the fidelity figures.", "list", True),
+                _MODE,
+            ],
+            [
+                _REPORT,
+                Param("Number", "Deviation", "D", "Per-vertex |folded - flat angle sum|, degrees.", "list"),
+                Param("Boolean", "Passed", "OK", "True when every judged figure meets its limit."),
+            ],
+            solve_validate,
+        ),
+        Endpoint(
+            "/curvefold/pipeline",
+            "CurveFold Pipeline",
+            "CurveFold",
+            "The whole run: creases in, folded mesh, flat pattern, mountain and valley creases and report out.",
+            [_CREASES, _DIVISIONS, _MODE, _ITERATIONS, _MAX_ITERATIONS, _SURFACE],
+            [_FOLDED_OUT, _FLAT, _MOUNTAIN, _VALLEY, _REPORT],
+            solve_pipeline,
+        ),
+    ]

@@ -1,0 +1,201 @@
+"""Unfold the folded strip mesh flat (paper §3.3), Kangaroo mirror.
+
+Goals, as in the paper's Grasshopper definition (its Figure 4), on the quads
+split into triangles along one diagonal:
+
+* **OnPlane** pulls every vertex to the plane of the sheet (World XY);
+* **Length** keeps every edge and quad diagonal at its folded length;
+* **Hinge** drives the bend between every pair of neighbouring triangles to
+  flat (a dihedral of pi, Kangaroo's rest angle 0);
+* **OnCurve** pulls the boundary outward, onto the sheet's outline scaled up
+  about its centre (a hole's outline is scaled down), which keeps the sheet
+  stretched while it opens.
+
+The solve starts from the folded mesh laid out flat triangle by triangle
+(as Kangaroo's Unroller does for a strip), so it begins open, unfolded and
+without overlaps; the Zombie solver then runs to its movement threshold,
+spreading the folded mesh's remaining angle defect over the edges.  The flat pattern
+is the result's (x, y): exactly planar.  The largest relative change of an
+edge's length from the folded mesh to that pattern is recorded as the solve
+goes; the state where it is smallest is the result, and the solve stops
+once it has grown tenfold past that (on a folded mesh with nearly collapsed
+quads the solve can wander off its open start and stretch edges by far more
+than the layout did).  The pattern is mirrored if needed so that the faces
+run counter-clockwise (the FOLD convention).
+"""
+
+import time
+from dataclasses import asdict
+from dataclasses import dataclass
+
+import numpy as np
+
+from compas_curvefold.errors import InputError
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import CurveSet
+from compas_curvefold.kangaroo import goals
+from compas_curvefold.kangaroo.solver import KangarooSolver
+from compas_curvefold.kangaroo.solver import zombie
+from compas_curvefold.mesh.layout import central_face
+from compas_curvefold.mesh.layout import counter_clockwise
+from compas_curvefold.mesh.layout import lay_out_faces
+from compas_curvefold.mesh.topology import edges_from_faces
+from compas_curvefold.mesh.topology import hinges
+from compas_curvefold.metrics.measures import edge_length_drift
+
+
+@dataclass
+class UnfoldSettings:
+    """Strengths and stopping rule of the unfolding solve.
+
+    Attributes
+    ----------
+    on_plane, length, hinge, on_curve : float
+        Goal strengths (Kangaroo weights; Length's weight is 2 x strength).
+    outward : float
+        How far the boundary target lies outside the sheet, as a fraction of
+        the distance from the sheet's centre.
+    threshold : float
+        Zombie threshold on the mean squared velocity, relative to the
+        squared bounding-box diagonal.
+    max_iterations : int
+    damping : float
+    """
+
+    on_plane: float = 1.0
+    length: float = 10.0
+    hinge: float = 1.0
+    on_curve: float = 0.01
+    outward: float = 0.1
+    threshold: float = 1e-15
+    max_iterations: int = 20000
+    damping: float = 0.9
+
+    def check(self):
+        """Raise InputError on settings no solve can use."""
+        for name in ("on_plane", "length", "hinge", "on_curve", "outward", "threshold"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0:
+                raise InputError(f"{name} is {value}; give a finite value >= 0")
+        if int(self.max_iterations) < 10:
+            raise InputError(f"max_iterations is {self.max_iterations}; give at least 10")
+
+    def as_dict(self):
+        """JSON-ready settings."""
+        return asdict(self)
+
+
+@dataclass
+class UnfoldResult:
+    """The flat pattern and how the solve went.
+
+    Attributes
+    ----------
+    flat : (n, 2) float
+        Flat vertex positions, model units, faces counter-clockwise.
+    history : dict
+    iterations : int
+    converged : bool
+        The Zombie threshold was reached (movement, not goal satisfaction).
+    seconds : float
+    """
+
+    flat: np.ndarray
+    history: dict
+    iterations: int
+    converged: bool
+    seconds: float
+
+
+def outward_targets(flat_guess, loops, outward):
+    """The boundary loops scaled about the sheet's centre: outer by 1 + outward, a hole's by 1 - outward."""
+    centre = flat_guess.mean(axis=0)
+    curves = []
+    for j, loop in enumerate(loops):
+        factor = 1.0 + outward if j == 0 else 1.0 - outward
+        pts = centre + factor * (flat_guess[loop] - centre)
+        pts[:, 2] = 0.0
+        curves.append(CreaseCurve(np.vstack([pts, pts[:1]]), closed=True, name=f"outline {j}"))
+    return curves
+
+
+def unfolding_goals(folded, start, mesh, settings):
+    """OnPlane, Length, Hinge and OnCurve goals.
+
+    Parameters
+    ----------
+    folded : (n, 3) float
+        The folded mesh: rest lengths of every edge and quad diagonal.
+    start : (n, 3) float
+        Start positions on World XY: the outward boundary target is built from them.
+    mesh : StripMesh
+    settings : UnfoldSettings
+    """
+    triangles = mesh.triangles()
+    lines, _ = edges_from_faces(triangles)
+    rest = np.linalg.norm(folded[lines[:, 1]] - folded[lines[:, 0]], axis=1)
+    n = len(folded)
+    loops = mesh.boundary_loops()
+    outline = CurveSet(outward_targets(start, loops, settings.outward))
+    boundary = np.concatenate(loops)
+    loop_of = np.concatenate([np.full(len(loop), j) for j, loop in enumerate(loops)])
+    return [
+        goals.OnPlane(np.arange(n), strength=settings.on_plane),
+        goals.Length(lines, rest, settings.length),
+        goals.Hinge(hinges(triangles), 0.0, settings.hinge),
+        goals.OnCurve(boundary, outline, loop_of, settings.on_curve),
+    ]
+
+
+def drift_monitor(folded, edges):
+    """A solver monitor recording ``drift_max``: the largest relative edge-length change of the (x, y) pattern.
+
+    Parameters
+    ----------
+    folded : (n, 3) float
+    edges : (e, 2) int
+    """
+
+    def monitor(x):
+        return {"drift_max": float(edge_length_drift(folded, x[:, :2], edges).max())}
+
+    return monitor
+
+
+def _drift_score(figures):
+    """Score of a recorded unfolding state, lower is better: its ``drift_max``."""
+    return figures["drift_max"]
+
+
+def unfold(mesh, settings=None, progress=None):
+    """Unfold a folded strip mesh into its flat pattern with Kangaroo's goals and Zombie solver.
+
+    Parameters
+    ----------
+    mesh : StripMesh
+        The folded mesh (``develop.develop(...).mesh``).
+    settings : UnfoldSettings, optional
+    progress : callable, optional
+
+    Returns
+    -------
+    UnfoldResult
+    """
+    settings = settings or UnfoldSettings()
+    settings.check()
+    clock = time.perf_counter()
+    folded = mesh.vertices
+    start = np.zeros_like(folded)
+    start[:, :2] = lay_out_faces(folded, mesh.faces, central_face(mesh))
+    diagonal = float(np.linalg.norm(folded.max(axis=0) - folded.min(axis=0)))
+    solver = KangarooSolver(start, unfolding_goals(folded, start, mesh, settings), damping=settings.damping)
+    solved = zombie(
+        solver,
+        threshold=settings.threshold * diagonal**2,
+        max_iterations=int(settings.max_iterations),
+        monitor=drift_monitor(folded, mesh.edges),
+        progress=progress,
+        score=_drift_score,
+    )
+    flat = counter_clockwise(solved.x[:, :2].copy(), mesh.faces)
+    return UnfoldResult(flat, solved.history, solved.iterations, solved.converged, time.perf_counter() - clock)

@@ -1,0 +1,173 @@
+"""The face-by-face flat layout of a polygon mesh (a strip unroller), with no relaxation.
+
+Laying out the faces of a folded mesh whose faces are planar and whose
+interior vertices are flat gives its isometric flat pattern; on a mesh that
+is not quite developable the faces off the spanning tree absorb the angle
+defect.  Kangaroo mode starts its unfolding from this layout; exact mode's
+flat pattern is this layout.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import breadth_first_order
+
+from compas_curvefold.mesh.topology import edges_from_faces
+from compas_curvefold.mesh.topology import face_areas_signed
+from compas_curvefold.mesh.topology import face_normals
+
+
+def planar_frames(points, faces):
+    """Every face in 2D coordinates of its own best-fit plane, (f, k, 2), orientation kept.
+
+    The plane's normal is oriented along the face's Newell normal, so a face
+    running counter-clockwise about its normal runs counter-clockwise in 2D.
+    """
+    x = points[faces]
+    centred = x - x.mean(axis=1, keepdims=True)
+    _, _, vt = np.linalg.svd(centred)
+    normal = face_normals(points, faces)
+    e1 = vt[:, 0]
+    e2 = np.cross(normal, e1)
+    return np.stack([np.einsum("fkj,fj->fk", centred, e1), np.einsum("fkj,fj->fk", centred, e2)], axis=-1)
+
+
+def lay_out_faces(points, faces, start=0):
+    """Lay a polygon mesh out in the plane, face by face (a strip unroller).
+
+    Face ``start`` is placed in its own best-fit plane; every face reached
+    across an edge ``u v`` whose ends are placed places its corners not yet
+    placed as apexes of triangles on that edge: at the foot and height the
+    corner has over ``u v`` in 3D, on the side the face's orientation gives.
+    Every edge and diagonal from ``u`` or ``v`` so keeps its folded length to
+    round-off; the placement runs in extended precision (``np.longdouble``
+    where the platform has it), so the round-off of the edge directions does
+    not pile up from face to face.  Each vertex is placed once, by the first
+    face that reaches it in breadth-first order: faces along the spanning
+    tree keep their folded shape; the others absorb the folded mesh's angle
+    defect, which a central start spreads evenly.  The faces at one
+    breadth-first depth are placed together.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Folded positions, model units.
+    faces : (f, k) int
+        Consistently oriented faces.
+    start : int
+
+    Returns
+    -------
+    (n, 2) float
+        Faces counter-clockwise when the folded faces run counter-clockwise
+        about their normals.
+    """
+    points = np.asarray(points, dtype=float)
+    faces = np.asarray(faces)
+    normals = face_normals(points, faces).astype(np.longdouble)
+    exact = points.astype(np.longdouble)
+    order, parent, u, v = _spanning_tree(faces, start)
+    depth = np.zeros(len(faces), dtype=int)
+    for face in order[1:].tolist():
+        depth[face] = depth[parent[face]] + 1
+    rank = np.empty(len(faces), dtype=int)
+    rank[order] = np.arange(len(order))
+    corner_face = np.repeat(np.arange(len(faces)), faces.shape[1])
+    corner_vertex = faces.ravel()
+    first = np.full(len(points), len(faces))
+    np.minimum.at(first, corner_vertex, rank[corner_face])
+    placing = (first[corner_vertex] == rank[corner_face]) & (corner_face != start)
+    placing &= first[corner_vertex] < len(faces)
+    face_of, vertex_of = corner_face[placing], corner_vertex[placing]
+    by_depth = np.argsort(depth[face_of], kind="stable")
+    face_of, vertex_of = face_of[by_depth], vertex_of[by_depth]
+    bounds = np.searchsorted(depth[face_of], np.arange(depth.max() + 2))
+    flat = np.full((len(points), 2), np.nan, dtype=np.longdouble)
+    flat[faces[start]] = planar_frames(points, faces[start : start + 1])[0]
+    for lo, hi in zip(bounds[:-1], bounds[1:]):
+        if hi > lo:
+            g, w = face_of[lo:hi], vertex_of[lo:hi]
+            flat[w] = _apexes(exact, flat, u[g], v[g], w, normals[g])
+    return flat.astype(float)
+
+
+def _spanning_tree(faces, start):
+    """Breadth-first order of the faces from ``start``, each face's parent and the edge u -> v it is reached over.
+
+    Returns
+    -------
+    order : (r,) int
+        The faces reachable from ``start``, breadth first.
+    parent : (f,) int
+        The face each was reached from (-9999 for ``start`` and faces not reached).
+    u, v : (f,) int
+        The shared edge, oriented as it runs in the parent face.
+    """
+    edges, edge_faces = edges_from_faces(faces)
+    inner = edge_faces[:, 1] >= 0
+    left, right = edge_faces[inner].T
+    a, b = edges[inner].T
+    f = len(faces)
+    graph = sp.csr_matrix((np.ones(2 * len(left)), (np.r_[left, right], np.r_[right, left])), shape=(f, f))
+    order, parent = breadth_first_order(graph, start, directed=False, return_predecessors=True)
+    u, v = np.zeros(f, dtype=int), np.zeros(f, dtype=int)
+    from_left = parent[right] == left
+    from_right = parent[left] == right
+    u[right[from_left]], v[right[from_left]] = a[from_left], b[from_left]
+    u[left[from_right]], v[left[from_right]] = b[from_right], a[from_right]
+    return order, parent, u, v
+
+
+def _apexes(points, flat, u, v, corners, normal):
+    """Flat positions (m, 2) of vertices ``corners`` (m,), each the apex of a triangle over its placed edge u -> v.
+
+    A corner ``w`` lies at ``foot`` along and ``height`` off its edge, as in 3D
+    (``foot = (w - u) . e / |e|``, ``height = |(w - u) x e| / |e|``,
+    ``e = v - u``), to the left of ``u -> v`` when the triangle ``u v w``
+    runs counter-clockwise about its face's ``normal`` (m, 3).
+    """
+    e = points[v] - points[u]
+    length = np.sqrt(np.einsum("ij,ij->i", e, e))
+    w = points[corners] - points[u]
+    foot = np.einsum("ij,ij->i", w, e) / length
+    cross = np.cross(e, w)
+    height = np.sqrt(np.einsum("ij,ij->i", cross, cross)) / length
+    height = np.where(np.einsum("ij,ij->i", cross, normal) < 0, -height, height)
+    along = flat[v] - flat[u]
+    along /= np.sqrt(np.einsum("ij,ij->i", along, along))[:, None]
+    left = np.stack([-along[:, 1], along[:, 0]], axis=1)
+    return flat[u] + foot[:, None] * along + height[:, None] * left
+
+
+def central_face(mesh):
+    """Index of a quad in the middle strip and column."""
+    strips = mesh.n_curves - 1
+    columns = len(mesh.faces) // strips
+    return (strips // 2) * columns + columns // 2
+
+
+def counter_clockwise(flat, faces):
+    """The flat pattern mirrored in x when most of its faces run clockwise."""
+    areas = face_areas_signed(flat, faces)
+    if np.count_nonzero(areas < 0) > np.count_nonzero(areas > 0):
+        return flat * np.array([-1.0, 1.0])
+    return flat
+
+
+def layout_face(mesh, x):
+    """The face the flat layout starts from: :func:`~compas_curvefold.mesh.layout.central_face`, turned on rings.
+
+    On a ring the layout's two fronts meet half way round, where the seam's
+    edges take up the round-off of the folded mesh's holonomy; an absolute
+    error there is a relative drift inversely proportional to the edges'
+    length, so the start turns round the middle strip until the rulings
+    at the seam are as long as possible.
+    """
+    face = central_face(mesh)
+    if not mesh.closed:
+        return face
+    rows = mesh.rows
+    columns = rows.shape[1]
+    shortest = np.linalg.norm(x[rows[1:]] - x[rows[:-1]], axis=2).min(axis=0)
+    seam = (np.arange(columns)[:, None] + columns // 2 + np.arange(-1, 3)[None, :]) % columns
+    turn = int(np.argmax(shortest[seam].min(axis=1)))
+    return face - face % columns + turn

@@ -1,0 +1,193 @@
+"""Mesh topology and per-face geometry: edges, the faces beside them, hinges, boundaries, normals.
+
+One copy of each for the whole package.  ``faces`` is an ``(f, k)`` int array
+of vertex indices, counter-clockwise in the flat frame; ``edges`` an
+``(e, 2)`` int array.
+"""
+
+import numpy as np
+
+from compas_curvefold.errors import InputError
+
+
+def _as3d(points):
+    """Points as an ``(n, 3)`` float array (``(n, 2)`` input gets ``z = 0``)."""
+    points = np.asarray(points, dtype=float)
+    if points.shape[1] == 2:
+        return np.column_stack([points, np.zeros(len(points))])
+    return points
+
+
+def _unit(vectors):
+    """Rows of ``vectors`` scaled to unit length (zero rows stay zero)."""
+    lengths = np.linalg.norm(vectors, axis=-1, keepdims=True)
+    return vectors / np.where(lengths > 0.0, lengths, 1.0)
+
+
+def edges_from_faces(faces):
+    """Every edge of a face list once, with the faces on its two sides.
+
+    Parameters
+    ----------
+    faces : (f, k) int
+        Faces as vertex indices.
+
+    Returns
+    -------
+    edges : (e, 2) int
+        Edges in order of first appearance (face by face, corner by corner),
+        oriented as traversed by the first face that uses them.
+    edge_faces : (e, 2) int
+        ``[:, 0]`` the first face using the edge (it traverses the edge a->b:
+        the left face), ``[:, 1]`` the other face or -1 on a boundary edge.
+
+    Raises
+    ------
+    InputError
+        When an edge is used by more than two faces.
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    k = faces.shape[1]
+    tails = faces.ravel()
+    heads = np.roll(faces, -1, axis=1).ravel()
+    keys = np.minimum(tails, heads) * (int(faces.max(initial=0)) + 1) + np.maximum(tails, heads)
+    _, first, inverse, counts = np.unique(keys, return_index=True, return_inverse=True, return_counts=True)
+    if np.any(counts > 2):
+        raise InputError(
+            f"the mesh is non-manifold: {int(np.count_nonzero(counts > 2))} edge(s) are used by more than two faces; "
+            "give a mesh where every edge borders one or two faces"
+        )
+    by_edge = np.argsort(inverse.ravel(), kind="stable")
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    second = np.where(counts == 2, by_edge[np.minimum(starts + 1, len(by_edge) - 1)], -1)
+    order = np.argsort(first, kind="stable")
+    first, second = first[order], second[order]
+    edges = np.column_stack([tails[first], heads[first]])
+    edge_faces = np.column_stack([first // k, np.where(second >= 0, second // k, -1)])
+    return edges, edge_faces
+
+
+def edge_faces_for(faces, edges):
+    """The faces on the two sides of given edges (in any orientation).
+
+    Parameters
+    ----------
+    faces : (f, k) int
+        Faces as vertex indices.
+    edges : (e, 2) int
+        Edges as vertex pairs.
+
+    Returns
+    -------
+    (e, 2) int
+        As ``edge_faces`` of :func:`edges_from_faces`: the first face using the
+        edge, then the other one; -1 where there is none (both -1 for an edge
+        no face uses).
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    known, known_faces = edges_from_faces(faces)
+    weights = np.array([int(max(faces.max(), edges.max(initial=0))) + 1, 1])
+    known_keys = np.sort(known, axis=1) @ weights
+    keys = np.sort(edges, axis=1) @ weights
+    order = np.argsort(known_keys)
+    match = order[np.minimum(np.searchsorted(known_keys, keys, sorter=order), len(order) - 1)]
+    found = known_keys[match] == keys
+    return np.where(found[:, None], known_faces[match], -1)
+
+
+def boundary_vertices(faces, n):
+    """Flags of the vertices that lie on a boundary edge (an edge used by exactly one face).
+
+    Parameters
+    ----------
+    faces : (f, k) int
+        Faces as vertex indices.
+    n : int
+        Number of vertices.
+
+    Returns
+    -------
+    (n,) bool
+    """
+    edges, edge_faces = edges_from_faces(faces)
+    flags = np.zeros(n, dtype=bool)
+    flags[edges[edge_faces[:, 1] < 0].ravel()] = True
+    return flags
+
+
+def face_normals(points, faces):
+    """Unit normals of the faces by Newell's method (right-handed with the vertex order).
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Vertex positions.
+    faces : (f, k) int
+        Faces as vertex indices.
+
+    Returns
+    -------
+    (f, 3) float
+    """
+    corners = _as3d(points)[np.asarray(faces)]
+    centred = corners - corners.mean(axis=1, keepdims=True)
+    return _unit(np.cross(centred, np.roll(centred, -1, axis=1)).sum(axis=1))
+
+
+def face_areas_signed(flat, faces):
+    """Signed area of every face of a flat pattern (positive = counter-clockwise seen from +z).
+
+    Parameters
+    ----------
+    flat : (n, 2) or (n, 3) float
+        Flat pattern positions; only x and y are used.
+    faces : (f, k) int
+        Faces as vertex indices.
+
+    Returns
+    -------
+    (f,) float
+        Model units squared.
+    """
+    corners = np.asarray(flat, dtype=float)[np.asarray(faces)][:, :, :2]
+    x, y = corners[..., 0], corners[..., 1]
+    return 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
+
+
+def _hinge_edges(mesh):
+    """Indices of the interior crease edges (between two faces)."""
+    return np.flatnonzero((np.asarray(mesh.edge_kind) == "crease") & (np.asarray(mesh.edge_faces)[:, 1] >= 0))
+
+
+def crease_hinges(mesh):
+    """The interior crease edges as hinges (4, h) int: edge ends a, b and the wing vertices c, d.
+
+    ``c`` follows ``b`` in the face on which the edge runs a -> b, ``d``
+    follows ``a`` in the other face.
+    """
+    faces = np.asarray(mesh.faces)
+    inner = _hinge_edges(mesh)
+    a, b = np.asarray(mesh.edges)[inner].T.copy()
+    left, right = np.asarray(mesh.edge_faces)[inner].T.copy()
+    forward = np.any((faces[left] == a[:, None]) & (np.roll(faces[left], -1, axis=1) == b[:, None]), axis=1)
+    left[~forward], right[~forward] = right[~forward], left[~forward]
+
+    def after(face, vertex):
+        position = np.argmax(faces[face] == vertex[:, None], axis=1)
+        return faces[face, (position + 1) % faces.shape[1]]
+
+    return np.stack([a, b, after(left, b), after(right, a)])
+
+
+def hinges(triangles):
+    """(h, 4) int: (start, end, tip of left triangle, tip of right triangle) for every interior edge."""
+    edges, edge_faces = edges_from_faces(triangles)
+    inner = edge_faces[:, 1] >= 0
+    edges, edge_faces = edges[inner], edge_faces[inner]
+    tips = []
+    for side in (0, 1):
+        tri = triangles[edge_faces[:, side]]
+        other = (tri != edges[:, :1]) & (tri != edges[:, 1:])
+        tips.append(tri[other])
+    return np.column_stack([edges, tips[0], tips[1]])
