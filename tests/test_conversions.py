@@ -1,5 +1,6 @@
 """Rhino geometry to and from arrays and exchange objects (``compas_curvefold.grasshopper.exchange``), on rhino3dm."""
 
+import importlib
 import json
 import sys
 import types
@@ -12,9 +13,6 @@ from hypothesis import settings
 from hypothesis import strategies as st
 
 from compas_curvefold import pipeline
-import importlib
-
-fold_module = importlib.import_module("compas_curvefold.pipeline.fold")
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry import nurbs
 from compas_curvefold.geometry.curves import CreaseCurve
@@ -31,6 +29,8 @@ from compas_curvefold.kangaroo.unfold import UnfoldSettings
 from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.mesh.strip import strip_topology
 from compas_curvefold.metrics.measures import edge_length_drift
+
+fold_module = importlib.import_module("compas_curvefold.pipeline.fold")
 
 G = rhino3dm
 

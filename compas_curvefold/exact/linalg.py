@@ -1,4 +1,4 @@
-"""Sparse linear algebra of the exact solve: pattern-reusing assembly, the quasi-definite KKT system, projection steps."""
+"""Sparse linear algebra of the exact solve: pattern-reusing assembly, the quasi-definite KKT system, projections."""
 
 import numpy as np
 import scipy.sparse as sp

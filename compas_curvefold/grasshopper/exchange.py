@@ -109,7 +109,7 @@ def crease_curves(curves):
 
 
 def target_surface(surface):
-    """A target surface (``compas_curvefold.geometry.surfaces``) from a Rhino surface or Brep; target surfaces pass through."""
+    """A target surface (``geometry.surfaces``) from a Rhino surface or Brep; target surfaces pass through."""
     if surface is None:
         raise InputError("no surface was given; connect a surface (such as CF_Hypar's)")
     if hasattr(surface, "points") and hasattr(surface, "domain"):

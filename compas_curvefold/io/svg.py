@@ -2,7 +2,7 @@
 
 Colours: boundary ``#000000``, mountain ``#ff0000``, valley ``#0000ff``,
 rulings ``#ffff00`` (Origami Simulator's facet lines, whatever their small
-fold angle's sign).  Every fold line carries ``opacity`` = \|fold angle\| / 180
+fold angle's sign).  Every fold line carries ``opacity`` = \\|fold angle\\| / 180
 and ``stroke-opacity="1"``, which Origami Simulator multiplies into the target
 angle.
 

@@ -1,4 +1,4 @@
-"""The Hops protocol: component metadata, inputs decoded from trees, outputs encoded (ghhops-server 1.5.5 as reference)."""
+"""The Hops protocol: component metadata, inputs decoded from trees, outputs encoded (as ghhops-server 1.5.5)."""
 
 import json
 import logging
