@@ -33,11 +33,8 @@ from compas_curvefold.errors import InputError
 from compas_curvefold.geometry import pattern as patterns
 from compas_curvefold.geometry import surfaces
 
-_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DATA = os.path.join(_PACKAGE, "data")
-"""The folder of the built-in case files: ``compas_curvefold/data`` when installed, ``data/`` in a source tree."""
-if not os.path.isdir(DATA):
-    DATA = os.path.join(os.path.dirname(_PACKAGE), "data")
+DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
+"""The folder of the built-in case files, ``compas_curvefold/data`` (in a source tree a link to ``data/``)."""
 
 
 CURVE_POINTS = 129
