@@ -1,7 +1,7 @@
 """Fixtures shared by the test modules."""
 
 import pytest
-from refolding import install
+from helpers.refolding import install
 
 
 @pytest.fixture(scope="session")

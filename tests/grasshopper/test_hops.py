@@ -20,13 +20,13 @@ import urllib.request
 import numpy as np
 import pytest
 import rhino3dm
-from hops_requests import DIVISIONS
-from hops_requests import HOPS_DATA
-from hops_requests import ITERATIONS
-from hops_requests import MAX_ITERATIONS
-from hops_requests import geometry_item
-from hops_requests import item
-from hops_requests import tree
+from helpers.hops_requests import DIVISIONS
+from helpers.hops_requests import HOPS_DATA
+from helpers.hops_requests import ITERATIONS
+from helpers.hops_requests import MAX_ITERATIONS
+from helpers.hops_requests import geometry_item
+from helpers.hops_requests import item
+from helpers.hops_requests import tree
 
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import prepare_creases

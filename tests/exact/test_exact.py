@@ -7,8 +7,8 @@ cylinder (developable, so the creases can stay in place), a dome with rings
 
 import numpy as np
 import pytest
-from refolding import kabsch_residual
-from refolding import refold
+from helpers.refolding import kabsch_residual
+from helpers.refolding import refold
 
 from compas_curvefold import metrics
 from compas_curvefold import pipeline

@@ -32,7 +32,7 @@ from compas_curvefold.pipeline.fold import MODES
 from compas_curvefold.pipeline.fold import fold
 from compas_curvefold.pipeline.model import model_from_pattern
 
-GH_COMPONENTS = Path(__file__).resolve().parents[2] / "gh_components"
+GH_COMPONENTS = Path(__file__).resolve().parents[3] / "gh_components"
 COMPONENTS = sorted(p.name for p in GH_COMPONENTS.iterdir() if (p / "metadata.json").exists())
 REQUIRED = {
     "CF_Hypar",

@@ -20,7 +20,7 @@ import compas.datastructures  # noqa: F401
 import pytest
 import rhino3dm
 
-GH_COMPONENTS = Path(__file__).resolve().parents[2] / "gh_components"
+GH_COMPONENTS = Path(__file__).resolve().parents[3] / "gh_components"
 
 
 class GH_ScriptInstance:

@@ -11,10 +11,10 @@ import os
 
 import numpy as np
 import pytest
-from refolding import kabsch_residual
-from refolding import refold
-from test_metrics import cylinder_result
-from test_metrics import reflected_result
+from helpers.references import cylinder_result
+from helpers.references import reflected_result
+from helpers.refolding import kabsch_residual
+from helpers.refolding import refold
 
 from compas_curvefold import __version__
 from compas_curvefold import metrics

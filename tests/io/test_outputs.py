@@ -23,9 +23,9 @@ import numpy as np
 import pytest
 import rhino3dm
 import svgpathtools
-from fab_fixtures import cylinder_fold
-from fab_fixtures import ring_pleat
-from fab_fixtures import with_mixed_crease
+from helpers.fab_fixtures import cylinder_fold
+from helpers.fab_fixtures import ring_pleat
+from helpers.fab_fixtures import with_mixed_crease
 from hypothesis import given
 from hypothesis import settings
 from hypothesis import strategies as st

@@ -23,7 +23,7 @@ from compas_curvefold.io.rhino.read import describe_model
 from compas_curvefold.io.rhino.read import read_model
 from compas_curvefold.io.rhino.write import write_model
 
-STUFF = Path(__file__).parent / "data" / "rhino8" / "file3dm_stuff.3dm"
+STUFF = Path(__file__).resolve().parents[1] / "data" / "rhino8" / "file3dm_stuff.3dm"
 P = rhino3dm.Point3d
 
 

@@ -1,6 +1,6 @@
 """Recorded Hops requests for the server tests, from real rhino3dm geometry encoded as the Hops client sends it.
 
-``python tests/hops_requests.py`` rewrites ``data/hops/<endpoint>.json``.
+``python tests/helpers/hops_requests.py`` rewrites ``data/hops/<endpoint>.json``.
 
 The geometry is the reference case: the hyperbolic paraboloid saddle
 (size 1, height 0.1) as a one-face Brep and 7 parallel wavy creases
@@ -25,7 +25,7 @@ from compas_curvefold.geometry.surfaces import HyparSurface
 from compas_curvefold.io.rhino.convert import curve_to_rhino
 from compas_curvefold.io.rhino.convert import surface_to_rhino
 
-HOPS_DATA = Path(__file__).resolve().parents[1] / "data" / "hops"
+HOPS_DATA = Path(__file__).resolve().parents[2] / "data" / "hops"
 DIVISIONS, ITERATIONS, MAX_ITERATIONS = 12, 100, 300
 ENDPOINTS = ("develop", "unfold", "validate", "pipeline")
 
