@@ -18,6 +18,7 @@ from scipy.interpolate import make_interp_spline
 from scipy.spatial import cKDTree
 
 from compas_curvefold.errors import InputError
+from compas_curvefold.geometry.vectors import bbox_diagonal
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(16)
 
@@ -73,12 +74,6 @@ def _homogeneous(control_points: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Weighted control points (..., 4): (w*x, w*y, w*z, w)."""
     weights = np.asarray(weights, dtype=float)
     return np.concatenate([control_points * weights[..., None], weights[..., None]], axis=-1)
-
-
-def _bbox_diagonal(points: np.ndarray) -> float:
-    """Diagonal of the axis-aligned bounding box of (..., 3) points."""
-    points = np.asarray(points, dtype=float).reshape(-1, 3)
-    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
 
 
 def _breakpoints(knots: np.ndarray, domain: Tuple[float, float]) -> np.ndarray:
@@ -192,7 +187,7 @@ class NurbsCurve:
         self._degree = int(data.degree)
         self._knots = knots
         self._spline = BSpline(_full_knots(knots), _homogeneous(control_points, weights), self._degree)
-        self._size = _bbox_diagonal(control_points)
+        self._size = bbox_diagonal(control_points)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -541,7 +536,7 @@ def _backtrack(derivatives: Callable, lower, upper, points: np.ndarray, uv: np.n
 def _chord_parameters(points: np.ndarray) -> np.ndarray:
     """Chord-length parameters in [0, 1] of (k, ...) points along axis 0 (averaged over the other axes)."""
     steps = np.linalg.norm(np.diff(points, axis=0), axis=-1).reshape(len(points) - 1, -1)
-    if np.any(steps <= 1e-12 * max(_bbox_diagonal(points), np.finfo(float).tiny)):
+    if np.any(steps <= 1e-12 * max(bbox_diagonal(points), np.finfo(float).tiny)):
         raise InputError("interpolation points contain consecutive duplicates; remove repeated points")
     cumulative = np.concatenate([np.zeros((1, steps.shape[1])), np.cumsum(steps, axis=0)])
     return (cumulative / cumulative[-1]).mean(axis=1)
@@ -575,7 +570,7 @@ def interpolate_curve(points, degree: int = 3, closed: bool = False) -> NurbsCur
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 3 or not np.all(np.isfinite(points)):
         raise InputError("interpolation points must be a finite (k, 3) array; give 3D points")
-    if closed and np.linalg.norm(points[-1] - points[0]) > 1e-9 * _bbox_diagonal(points):
+    if closed and np.linalg.norm(points[-1] - points[0]) > 1e-9 * bbox_diagonal(points):
         raise InputError("closed interpolation needs the last point equal to the first; repeat the first point")
     _check_interpolation_points(points, len(points) - int(closed), int(degree), "curve interpolation")
     if closed:

@@ -15,7 +15,7 @@ import numpy as np
 
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CreaseCurve
-from compas_curvefold.mesh.topology import _as3d
+from compas_curvefold.geometry.vectors import as3d
 from compas_curvefold.mesh.topology import edges_from_faces
 
 BOUNDARY, CREASE, RULING = "boundary", "crease", "ruling"
@@ -196,4 +196,4 @@ def untouched_strip(design_curves, n_per_curve, closed):
         Vertex ``(i, k)`` of curve ``i`` at index ``i * n_per_curve + k``.
     """
     divisions = n_per_curve if closed else n_per_curve - 1
-    return np.concatenate([CreaseCurve(_as3d(curve), closed=closed).divide(divisions) for curve in design_curves])
+    return np.concatenate([CreaseCurve(as3d(curve), closed=closed).divide(divisions) for curve in design_curves])

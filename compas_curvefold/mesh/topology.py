@@ -8,20 +8,8 @@ of vertex indices, counter-clockwise in the flat frame; ``edges`` an
 import numpy as np
 
 from compas_curvefold.errors import InputError
-
-
-def _as3d(points):
-    """Points as an ``(n, 3)`` float array (``(n, 2)`` input gets ``z = 0``)."""
-    points = np.asarray(points, dtype=float)
-    if points.shape[1] == 2:
-        return np.column_stack([points, np.zeros(len(points))])
-    return points
-
-
-def _unit(vectors):
-    """Rows of ``vectors`` scaled to unit length (zero rows stay zero)."""
-    lengths = np.linalg.norm(vectors, axis=-1, keepdims=True)
-    return vectors / np.where(lengths > 0.0, lengths, 1.0)
+from compas_curvefold.geometry.vectors import as3d
+from compas_curvefold.geometry.vectors import unit_rows
 
 
 def edges_from_faces(faces):
@@ -130,9 +118,9 @@ def face_normals(points, faces):
     -------
     (f, 3) float
     """
-    corners = _as3d(points)[np.asarray(faces)]
+    corners = as3d(points)[np.asarray(faces)]
     centred = corners - corners.mean(axis=1, keepdims=True)
-    return _unit(np.cross(centred, np.roll(centred, -1, axis=1)).sum(axis=1))
+    return unit_rows(np.cross(centred, np.roll(centred, -1, axis=1)).sum(axis=1))
 
 
 def face_areas_signed(flat, faces):

@@ -6,8 +6,8 @@ Relative figures are fractions of the design curves' bounding-box diagonal.
 import numpy as np
 from scipy.spatial import cKDTree
 
-from compas_curvefold.mesh.topology import _as3d
-from compas_curvefold.metrics.measures import _dot
+from compas_curvefold.geometry.vectors import as3d
+from compas_curvefold.geometry.vectors import dot_rows
 
 # Sub-segments per crease edge at which crease deviation is measured.
 EDGE_SAMPLES = 4
@@ -17,7 +17,7 @@ def _segments(polylines):
     """Start and end points ``(m, 3)`` of the segments of polylines (a lone point is a zero-length segment)."""
     starts, ends = [], []
     for polyline in polylines:
-        polyline = _as3d(np.atleast_2d(np.asarray(polyline, dtype=float)))
+        polyline = as3d(np.atleast_2d(np.asarray(polyline, dtype=float)))
         if len(polyline) == 1:
             polyline = np.repeat(polyline, 2, axis=0)
         starts.append(polyline[:-1])
@@ -28,9 +28,9 @@ def _segments(polylines):
 def _point_segment_distances(points, starts, ends):
     """Exact distances ``(m, c)`` from points ``(m, 3)`` to segments ``(m, c, 3)`` or ``(1, c, 3)``."""
     span = ends - starts
-    length2 = _dot(span, span)
+    length2 = dot_rows(span, span)
     offset = points[:, None, :] - starts
-    t = np.clip(_dot(offset, span) / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
+    t = np.clip(dot_rows(offset, span) / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
     return np.linalg.norm(offset - t[..., None] * span, axis=-1)
 
 
@@ -58,7 +58,7 @@ def distance_to_polylines(points, polylines, candidates=8):
     (m,) float
         Model units.
     """
-    points = _as3d(points)
+    points = as3d(points)
     starts, ends = _segments(polylines)
     count = min(candidates, len(starts))
     exhaustive = count == len(starts)
@@ -144,13 +144,13 @@ def design_coverage(result_polylines, design_polylines, diagonal):
         Max over the design curves' points of the distance to the result's
         polylines, divided by ``diagonal``.
     """
-    points = np.concatenate([_as3d(np.asarray(curve, dtype=float)) for curve in design_polylines])
+    points = np.concatenate([as3d(np.asarray(curve, dtype=float)) for curve in design_polylines])
     return float(distance_to_polylines(points, result_polylines).max() / diagonal)
 
 
 def _closed_polylines(curves, closed):
     """The curves as polylines, with the first point repeated at the end of closed rings that lack it."""
-    curves = [_as3d(np.asarray(curve, dtype=float)) for curve in curves]
+    curves = [as3d(np.asarray(curve, dtype=float)) for curve in curves]
     if not closed:
         return curves
     return [curve if np.array_equal(curve[0], curve[-1]) else np.vstack([curve, curve[:1]]) for curve in curves]

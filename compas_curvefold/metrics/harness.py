@@ -7,9 +7,9 @@ same divisions is the baseline developability is judged against.
 
 import numpy as np
 
-from compas_curvefold.geometry.nurbs import _bbox_diagonal
+from compas_curvefold.geometry.vectors import as3d
+from compas_curvefold.geometry.vectors import bbox_diagonal
 from compas_curvefold.mesh.strip import untouched_strip
-from compas_curvefold.mesh.topology import _as3d
 from compas_curvefold.mesh.topology import edge_faces_for
 from compas_curvefold.metrics.fidelity import _closed_polylines
 from compas_curvefold.metrics.fidelity import crease_deviation
@@ -78,8 +78,8 @@ def _fidelity(result):
     if not len(result.design_curves) or not len(crease_edges):
         return {"crease_deviation_max": None, "crease_deviation_rms": None, "design_coverage_max": None}
     design = _closed_polylines(result.design_curves, result.closed)
-    diagonal = _bbox_diagonal(np.concatenate(design))
-    folded = _as3d(result.folded)
+    diagonal = bbox_diagonal(np.concatenate(design))
+    folded = as3d(result.folded)
     deviation_max, deviation_rms = crease_deviation(edge_samples(folded, crease_edges), design, diagonal)
     return {
         "crease_deviation_max": deviation_max,
@@ -125,7 +125,7 @@ def measure(result, baseline=None):
         ``baseline_angle_defect_total`` and ``angle_defect_total_ratio``.
         Plain Python ints and floats.
     """
-    folded = _as3d(result.folded)
+    folded = as3d(result.folded)
     faces = np.asarray(result.faces)
     edges = np.asarray(result.edges).reshape(-1, 2)
     edge_faces = edge_faces_for(faces, edges)

@@ -19,24 +19,15 @@ units, ``faces`` an ``(f, k)`` int array (``k = 3`` or ``4``), ``edges`` an
 import numpy as np
 import shapely
 
-from compas_curvefold.mesh.topology import _as3d
-from compas_curvefold.mesh.topology import _unit
+from compas_curvefold.geometry.vectors import as3d
+from compas_curvefold.geometry.vectors import dot_rows
+from compas_curvefold.geometry.vectors import unit_rows
 from compas_curvefold.mesh.topology import boundary_vertices
 from compas_curvefold.mesh.topology import face_areas_signed
 from compas_curvefold.mesh.topology import face_normals
 
 # A computed fold angle smaller than this (degrees) carries no trustworthy sign.
 _SIGN_THRESHOLD = 1e-4
-
-
-def _dot(a, b):
-    """Row-wise dot product over the last axis (broadcasting)."""
-    return np.sum(a * b, axis=-1)
-
-
-def _bbox_diagonal(points):
-    """Bounding-box diagonal of ``(n, d)`` points."""
-    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
 
 
 def corner_angle_sums(points, faces):
@@ -54,13 +45,13 @@ def corner_angle_sums(points, faces):
     (n,) float
         Radians; 0 at vertices used by no face.
     """
-    points = _as3d(points)
+    points = as3d(points)
     faces = np.asarray(faces)
     corners = points[faces]
     to_next = np.roll(corners, -1, axis=1) - corners
     to_prev = np.roll(corners, 1, axis=1) - corners
     sine = np.linalg.norm(np.cross(to_next, to_prev), axis=-1)
-    cosine = _dot(to_next, to_prev)
+    cosine = dot_rows(to_next, to_prev)
     angles = np.arctan2(sine, cosine)
     return np.bincount(faces.ravel(), weights=angles.ravel(), minlength=len(points))
 
@@ -104,10 +95,10 @@ def face_planarity(points, faces):
         ``|x_i - x_(i + k // 2)|`` over its corners (for a quad, the mean of its
         two diagonals).
     """
-    corners = _as3d(points)[np.asarray(faces)]
+    corners = as3d(points)[np.asarray(faces)]
     centred = corners - corners.mean(axis=1, keepdims=True)
     normals = np.linalg.svd(centred)[2][:, -1, :]
-    distance = np.abs(_dot(centred, normals[:, None, :])).max(axis=1)
+    distance = np.abs(dot_rows(centred, normals[:, None, :])).max(axis=1)
     k = corners.shape[1]
     diagonal = np.linalg.norm(corners - np.roll(corners, -(k // 2), axis=1), axis=-1).mean(axis=1)
     return distance / diagonal
@@ -140,7 +131,7 @@ def fold_angles(points, faces, edges, edge_faces):
         Degrees in [-180, 180], positive = valley; 0 on edges with fewer than
         two faces.
     """
-    points = _as3d(points)
+    points = as3d(points)
     faces = np.asarray(faces)
     edges = np.asarray(edges).reshape(-1, 2)
     edge_faces = np.asarray(edge_faces).reshape(-1, 2)
@@ -152,9 +143,9 @@ def fold_angles(points, faces, edges, edge_faces):
     normals = face_normals(points, faces)
     left = np.where(forward[:, None], normals[first], normals[other])
     right = np.where(forward[:, None], normals[other], normals[first])
-    direction = _unit(points[b] - points[a])
-    sine = _dot(np.cross(left, right), direction)
-    cosine = _dot(left, right)
+    direction = unit_rows(points[b] - points[a])
+    sine = dot_rows(np.cross(left, right), direction)
+    cosine = dot_rows(left, right)
     angles = np.zeros(len(edges))
     angles[inner] = -np.degrees(np.arctan2(sine, cosine))
     return angles
@@ -183,7 +174,7 @@ def assign_mountain_valley(fold_angle, edge_kind):
 
 def edge_lengths(points, edges):
     """Length of every edge, model units, ``(e,)``."""
-    points = _as3d(points)
+    points = as3d(points)
     edges = np.asarray(edges).reshape(-1, 2)
     return np.linalg.norm(points[edges[:, 1]] - points[edges[:, 0]], axis=1)
 

@@ -1,0 +1,35 @@
+"""Row-wise vector helpers on ``(m, 3)`` arrays, shared by every layer below."""
+
+import numpy as np
+
+
+def as3d(points):
+    """Points as an ``(n, 3)`` float array; ``(n, 2)`` input gets ``z = 0``."""
+    points = np.asarray(points, dtype=float)
+    if points.shape[-1] == 2:
+        return np.column_stack([points.reshape(-1, 2), np.zeros(points.size // 2)])
+    return points
+
+
+def unit_rows(vectors):
+    """Rows of ``vectors`` scaled to unit length (zero rows stay zero)."""
+    lengths = np.linalg.norm(vectors, axis=-1, keepdims=True)
+    return vectors / np.where(lengths > 0.0, lengths, 1.0)
+
+
+def dot_rows(a, b):
+    """Row-wise dot products over the last axis (broadcasting)."""
+    return np.sum(a * b, axis=-1)
+
+
+def bbox_diagonal(points):
+    """Diagonal of the axis-aligned bounding box of ``(..., d)`` points, model units."""
+    points = np.asarray(points, dtype=float)
+    points = points.reshape(-1, points.shape[-1])
+    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+
+
+def rms(values):
+    """Root mean square of an array (0.0 when empty)."""
+    values = np.asarray(values, dtype=float)
+    return float(np.sqrt(np.mean(values**2))) if values.size else 0.0
