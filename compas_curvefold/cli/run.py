@@ -14,18 +14,27 @@ TABLE_KEYS = (
     ("edge_length_drift_max", "max edge-length drift folded->flat"),
     ("flatness_max", "flatness of the flat pattern (/ diagonal)"),
     ("flat_overlaps", "overlapping flat faces"),
+    ("crease_fold_median_min", "least median |fold| of a crease (deg)"),
+    ("unfolded_crease_fraction", "crease edges folded < 1 deg"),
     ("crease_deviation_max", "max crease deviation (/ diagonal)"),
     ("crease_deviation_rms", "rms crease deviation (/ diagonal)"),
+    ("flat_crease_rms", "  flat sheet on the design's plane, rms"),
+    ("fidelity_gain_rms", "  fidelity gain (flat sheet / result)"),
+    ("surface_deviation_rms", "rms distance to the target (/ diagonal)"),
+    ("flat_surface_rms", "  flat sheet on the design's plane"),
+    ("surface_gain_rms", "  surface gain (flat sheet / result)"),
     ("design_coverage_max", "design curves uncovered (/ diagonal)"),
+    ("ruling_min_ratio", "shortest ruling / untouched"),
+    ("self_intersections", "faces crossing each other"),
 )
 
 
 def print_crease_moves(report, count=3, out=None):
-    """The creases that moved most from their design curves (exact mode reports them per crease)."""
+    """The creases that moved most from their design curves (``report["crease_report"]``, worst first)."""
     out = out or sys.stdout
     moves = report.get("crease_report") or []
     if moves:
-        worst = ", ".join(f"{m['name'] or m['curve']} {m['deviation_max']:.2%}" for m in moves[:count])
+        worst = ", ".join(f"crease {m['curve']} {m['deviation_max']:.2%}" for m in moves[:count])
         print(f"  creases that moved most (max / diagonal): {worst}", file=out)
 
 
@@ -63,6 +72,7 @@ def _solve_and_write(model, args, say):
     from compas_curvefold.io.outputs import write_outputs
     from compas_curvefold.kangaroo.develop import DevelopSettings
     from compas_curvefold.metrics.limits import check_limits
+    from compas_curvefold.metrics.limits import verdict
     from compas_curvefold.pipeline.fold import fold
 
     out = args.out or os.path.join(os.getcwd(), f"curvefold-{model.name}")
@@ -83,7 +93,8 @@ def _solve_and_write(model, args, say):
     failures = check_limits(result.report, result.report["mode"])
     for line in failures:
         print(f"  limit not met: {line}")
-    return 0
+    print(verdict(failures))
+    return 1 if failures else 0
 
 
 def _demo(args, say):

@@ -14,7 +14,6 @@ from compas_curvefold.exact.linalg import kkt_step
 from compas_curvefold.exact.linalg import projection_step
 from compas_curvefold.exact.linalg import saddle_matrix
 from compas_curvefold.exact.objective import Objective
-from compas_curvefold.exact.report import crease_report
 from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 
@@ -33,7 +32,6 @@ __all__ = [
     "kkt_step",
     "projection_step",
     "Objective",
-    "crease_report",
     "ExactSettings",
     "ExactResult",
 ]

@@ -71,7 +71,7 @@ gives its isometric flat pattern without any relaxation.
 A design whose creases lie on a doubly curved surface cannot be folded
 exactly with its creases in place (Gauss-Bonnet): the constraints move the
 creases off their curves as little as the (local) optimum allows, and
-:attr:`ExactResult.crease_report` says which creases move most.  How far
+the report's ``crease_report`` (:mod:`compas_curvefold.metrics.harness`) says which creases move most.  How far
 they must move depends on the creases' shape: at a folded crease the two
 strips' tangent planes are mirror images in the crease's osculating plane,
 so its normal curvature and its curvature within the sheet satisfy
@@ -89,7 +89,6 @@ from compas_curvefold.errors import InputError
 from compas_curvefold.exact.constraints import Constraints
 from compas_curvefold.exact.objective import Objective
 from compas_curvefold.exact.phases import _Solver
-from compas_curvefold.exact.report import crease_report
 from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import CreaseCurve
@@ -97,7 +96,7 @@ from compas_curvefold.mesh.layout import counter_clockwise
 from compas_curvefold.mesh.layout import lay_out_faces
 from compas_curvefold.mesh.layout import layout_face
 from compas_curvefold.mesh.strip import strip_mesh
-from compas_curvefold.mesh.topology import _hinge_edges
+from compas_curvefold.mesh.topology import crease_edges
 from compas_curvefold.mesh.topology import crease_hinges
 from compas_curvefold.metrics.measures import dihedral_angles
 
@@ -277,7 +276,6 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         solver.iterations,
         bool(converged),
         time.perf_counter() - clock,
-        crease_report(folded, mesh, curves, scale.diagonal),
     )
 
 
@@ -285,7 +283,7 @@ def fold_senses(mesh, x):
     """The sense (+1 or -1) of every hinge of :func:`crease_hinges`: the sign of its crease's mean dihedral at x."""
     hinges = crease_hinges(mesh)
     angle, _ = dihedral_angles(x, *hinges)
-    curve = np.asarray(mesh.edge_curve)[_hinge_edges(mesh)]
+    curve = np.asarray(mesh.edge_curve)[crease_edges(mesh)]
     mean = np.bincount(curve, weights=angle, minlength=mesh.n_curves)
     return np.where(mean[curve] < 0, -1.0, 1.0)
 

@@ -142,10 +142,6 @@ class ExactResult:
     converged : bool
         Every tolerance was met.
     seconds : float
-    crease_report : list of dict
-        Per design curve (mesh order): ``curve`` (index), ``name``,
-        ``deviation_max`` and ``deviation_rms`` (distance of its vertices to
-        the design curve / design diagonal), worst first.
     """
 
     mesh: object
@@ -154,4 +150,3 @@ class ExactResult:
     iterations: int
     converged: bool
     seconds: float
-    crease_report: list

@@ -63,6 +63,33 @@ class NurbsSurfaceData:
     knots_u: np.ndarray
     knots_v: np.ndarray
 
+    def to_data(self):
+        """The surface as JSON-ready lists (the inverse of :meth:`from_data`)."""
+        return {
+            "degree_u": int(self.degree_u),
+            "degree_v": int(self.degree_v),
+            "control_points": np.asarray(self.control_points, dtype=float).tolist(),
+            "weights": np.asarray(self.weights, dtype=float).tolist(),
+            "knots_u": np.asarray(self.knots_u, dtype=float).tolist(),
+            "knots_v": np.asarray(self.knots_v, dtype=float).tolist(),
+        }
+
+    @classmethod
+    def from_data(cls, data):
+        """A surface from :meth:`to_data`'s dict; InputError when it is not one."""
+        try:
+            surface = cls(
+                degree_u=int(data["degree_u"]),
+                degree_v=int(data["degree_v"]),
+                control_points=np.asarray(data["control_points"], dtype=float),
+                weights=np.asarray(data["weights"], dtype=float),
+                knots_u=np.asarray(data["knots_u"], dtype=float),
+                knots_v=np.asarray(data["knots_v"], dtype=float),
+            )
+        except (KeyError, TypeError, ValueError) as error:
+            raise InputError(f"the stored surface is not NURBS data ({error}); store a NURBS surface") from None
+        return surface
+
 
 def _full_knots(knots: np.ndarray) -> np.ndarray:
     """OpenNURBS knots (n + p - 1,) -> the full knot vector (n + p + 1,): first and last knot repeated once more."""

@@ -38,6 +38,7 @@ from compas_curvefold import __version__
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.geometry.pattern import CreasePattern
 from compas_curvefold.geometry.surfaces import NurbsTargetSurface
 from compas_curvefold.io.drawing import boundary_loops
@@ -64,6 +65,8 @@ from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.mesh.strip import strip_topology
 from compas_curvefold.metrics.harness import measure
 from compas_curvefold.metrics.harness import untouched_baseline
+from compas_curvefold.metrics.limits import check_limits
+from compas_curvefold.metrics.limits import failed_names
 from compas_curvefold.pipeline.fold import DEFAULT_MODE
 from compas_curvefold.pipeline.fold import fold_result
 
@@ -352,6 +355,7 @@ def develop_strips(curves, divisions=32, mode=DEFAULT_MODE, settings=None, surfa
     return strip_to_compas(
         folded,
         design_curves=design,
+        surface=None if surface is None else surface.to_nurbs().to_data(),
         units=units,
         mode=mode,
         divisions=divisions,
@@ -435,6 +439,8 @@ def result_from_strips(folded, flat, design_curves=None):
         design_curves = attributes.get("design_curves") or []
     units = attributes.get("units") or "Meters"
     result = fold_result(strip, flat_strip.vertices, design_curves, units)
+    if attributes.get("surface") is not None:
+        result.surface = NurbsTargetSurface(NurbsSurfaceData.from_data(attributes["surface"]), name="surface")
     report = dict(attributes.get("fold_report") or {})
     report.update(measure(result, baseline=untouched_baseline(result) if len(result.design_curves) else None))
     developed, flattened = _stage(attributes, "develop"), _stage(flat_attributes, "unfold")
@@ -458,6 +464,7 @@ def result_from_strips(folded, flat, design_curves=None):
         version=__version__,
         settings={"develop": developed["settings"], "unfold": flattened["settings"]},
     )
+    report["limits_failed"] = failed_names(check_limits(report, report["mode"]))
     result.report = report
     history = {}
     for prefix, series in (

@@ -47,7 +47,8 @@ NOT_CUT = ("RULINGS", "NOTES", "FRAME")
 OFF = ("RULINGS",)
 
 
-SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY"}
+SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY", "F": "RULINGS"}
+"""Layer of a crease run by assignment; an unfolded crease (``F``) is not scored: it goes with the rulings."""
 
 
 LEGEND = (

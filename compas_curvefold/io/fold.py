@@ -11,6 +11,8 @@ Layout (DESIGN.md §4, "Output folder"):
 * ``file_frames[0]`` is the folded form: ``frame_classes ["foldedForm"]``,
   ``frame_parent 0``, ``frame_inherit true`` and 3D ``vertices_coords``;
 * top-level custom keys ``curvefold:design_curves`` (3D polylines),
+  ``curvefold:surface`` (the target surface as NURBS data: degrees, control
+  points, weights, knots; null without one),
   ``curvefold:closed``, ``curvefold:mode``, ``curvefold:units`` (the model
   units' name) and ``curvefold:report``.
 
@@ -26,6 +28,8 @@ import numpy as np
 
 from compas_curvefold import __version__
 from compas_curvefold.errors import InputError
+from compas_curvefold.geometry.nurbs import NurbsSurfaceData
+from compas_curvefold.geometry.surfaces import NurbsTargetSurface
 from compas_curvefold.io.report_json import _plain
 from compas_curvefold.mesh.topology import edge_faces_for
 from compas_curvefold.metrics.harness import measure
@@ -61,6 +65,17 @@ _KIND_OF_ASSIGNMENT = {"B": "boundary", "M": "crease", "V": "crease"}
 
 
 _FIX = "give a FOLD file with a crease pattern and a foldedForm frame, such as pattern.fold from curvefold run"
+
+
+def _surface_from_document(document, path):
+    """The target surface stored under ``curvefold:surface``, or None."""
+    stored = document.get("curvefold:surface")
+    if stored is None:
+        return None
+    try:
+        return NurbsTargetSurface(NurbsSurfaceData.from_data(stored), name="surface")
+    except InputError as error:
+        raise InputError(f"{path!r}: curvefold:surface: {error}") from None
 
 
 def fold_document(result, creator=f"compas_curvefold {__version__}"):
@@ -102,6 +117,7 @@ def fold_document(result, creator=f"compas_curvefold {__version__}"):
             }
         ],
         "curvefold:design_curves": [np.asarray(curve, dtype=float).tolist() for curve in result.design_curves],
+        "curvefold:surface": None if result.surface is None else result.surface.to_nurbs().to_data(),
         "curvefold:closed": bool(result.closed),
         "curvefold:mode": _plain(result.report.get("mode")),
         "curvefold:units": str(result.units),
@@ -287,6 +303,7 @@ def _result_from_document(document, path):
         closed=bool(document.get("curvefold:closed", False)),
         units=str(units),
         report=dict(report) if isinstance(report, dict) else {},
+        surface=_surface_from_document(document, path),
     )
 
 

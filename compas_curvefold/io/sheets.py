@@ -513,7 +513,8 @@ def _piece(number, span, cut_keys, names, result, points, sides, columns, tabs):
     piece.cut = [_with_tabs(points, loop, own) for loop in boundary_loops(result, used == 1)]
     inside = used == 2
     for run in crease_runs(result, edge_mask=inside):
-        (piece.mountain if run.assignment == "M" else piece.valley).append(points[run.vertices])
+        if run.assignment in ("M", "V"):  # an unfolded crease (F) is not scored
+            (piece.mountain if run.assignment == "M" else piece.valley).append(points[run.vertices])
     rulings = np.flatnonzero(inside & (np.asarray(result.edge_kind) == "ruling"))
     piece.rulings = [points[result.edges[edge]] for edge in rulings]
     piece.tab_folds = [tab.polygon[[0, 3]] for tab in own.values()]

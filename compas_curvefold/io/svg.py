@@ -47,7 +47,8 @@ MARGIN_MM = 5.0
 USER_UNITS_PER_MM = 100.0
 
 
-COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "ruling": "#ffff00"}
+COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "F": "#ffff00", "ruling": "#ffff00"}
+"""Stroke colours by assignment (Origami Simulator's: an unfolded crease, ``F``, is a facet line)."""
 
 
 def write_svg(path, result, scale=1.0, units_to_mm=None):

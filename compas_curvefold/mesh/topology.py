@@ -143,21 +143,37 @@ def face_areas_signed(flat, faces):
     return 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
 
 
-def _hinge_edges(mesh):
-    """Indices of the interior crease edges (between two faces)."""
-    return np.flatnonzero((np.asarray(mesh.edge_kind) == "crease") & (np.asarray(mesh.edge_faces)[:, 1] >= 0))
+def edge_wings(faces, edges, edge_faces):
+    """The two triangles at every interior edge: (4, h) int rows a, b, c, d, and the edges' indices (h,).
 
+    For an edge given as a -> b (either way round) with a face on both sides:
+    the left face L traverses a -> b (the edge is flipped where the first face
+    of ``edge_faces`` traverses b -> a), ``c`` follows ``b`` in L and ``d``
+    follows ``a`` in the right face R, so the triangles (a, b, c) of L and
+    (b, a, d) of R hold the edge and keep their faces' orientation.  Their
+    normals ``(b - a) x (c - a)`` and ``(d - a) x (b - a)`` are the faces'
+    normals *at the edge*: a warped quad cannot hide the sense of a fold.
 
-def crease_hinges(mesh):
-    """The interior crease edges as hinges (4, h) int: edge ends a, b and the wing vertices c, d.
+    Parameters
+    ----------
+    faces : (f, k) int
+        Consistently oriented faces (counter-clockwise in the flat frame).
+    edges : (e, 2) int
+    edge_faces : (e, 2) int
+        The faces beside every edge, -1 for none (:func:`edges_from_faces`, :func:`edge_faces_for`).
 
-    ``c`` follows ``b`` in the face on which the edge runs a -> b, ``d``
-    follows ``a`` in the other face.
+    Returns
+    -------
+    wings : (4, h) int
+    inner : (h,) int
+        Indices into ``edges`` of the interior edges, in order.
     """
-    faces = np.asarray(mesh.faces)
-    inner = _hinge_edges(mesh)
-    a, b = np.asarray(mesh.edges)[inner].T.copy()
-    left, right = np.asarray(mesh.edge_faces)[inner].T.copy()
+    faces = np.asarray(faces)
+    edges = np.asarray(edges).reshape(-1, 2)
+    edge_faces = np.asarray(edge_faces).reshape(-1, 2)
+    inner = np.flatnonzero(np.all(edge_faces >= 0, axis=1))
+    a, b = edges[inner].T.copy()
+    left, right = edge_faces[inner].T.copy()
     forward = np.any((faces[left] == a[:, None]) & (np.roll(faces[left], -1, axis=1) == b[:, None]), axis=1)
     left[~forward], right[~forward] = right[~forward], left[~forward]
 
@@ -165,7 +181,19 @@ def crease_hinges(mesh):
         position = np.argmax(faces[face] == vertex[:, None], axis=1)
         return faces[face, (position + 1) % faces.shape[1]]
 
-    return np.stack([a, b, after(left, b), after(right, a)])
+    return np.stack([a, b, after(left, b), after(right, a)]), inner
+
+
+def crease_edges(mesh):
+    """Indices of a strip mesh's interior crease edges (between two faces)."""
+    return np.flatnonzero((np.asarray(mesh.edge_kind) == "crease") & (np.asarray(mesh.edge_faces)[:, 1] >= 0))
+
+
+def crease_hinges(mesh):
+    """The interior crease edges of a strip mesh as hinges (4, h) int: a, b, c, d as in :func:`edge_wings`."""
+    inner = crease_edges(mesh)
+    wings, _ = edge_wings(mesh.faces, np.asarray(mesh.edges)[inner], np.asarray(mesh.edge_faces)[inner])
+    return wings
 
 
 def hinges(triangles):

@@ -11,18 +11,28 @@ from compas_curvefold.geometry.vectors import as3d
 from compas_curvefold.geometry.vectors import bbox_diagonal
 from compas_curvefold.mesh.strip import untouched_strip
 from compas_curvefold.mesh.topology import edge_faces_for
+from compas_curvefold.metrics.clashes import self_intersections
 from compas_curvefold.metrics.fidelity import _closed_polylines
-from compas_curvefold.metrics.fidelity import crease_deviation
+from compas_curvefold.metrics.fidelity import crease_deviation_own
+from compas_curvefold.metrics.fidelity import crease_polylines
 from compas_curvefold.metrics.fidelity import design_coverage
-from compas_curvefold.metrics.fidelity import edge_samples
+from compas_curvefold.metrics.fidelity import fidelity_gains
+from compas_curvefold.metrics.fidelity import flat_sheet_baseline
+from compas_curvefold.metrics.fidelity import flat_surface_baseline
+from compas_curvefold.metrics.fidelity import gain
+from compas_curvefold.metrics.fidelity import ruling_min_ratio
+from compas_curvefold.metrics.fidelity import sheet_samples
+from compas_curvefold.metrics.fidelity import surface_deviation
 from compas_curvefold.metrics.measures import angle_defects
 from compas_curvefold.metrics.measures import assignment_errors
 from compas_curvefold.metrics.measures import clockwise_faces
+from compas_curvefold.metrics.measures import crease_folds
 from compas_curvefold.metrics.measures import edge_length_drift
 from compas_curvefold.metrics.measures import face_planarity
 from compas_curvefold.metrics.measures import flat_overlaps
 from compas_curvefold.metrics.measures import flatness
 from compas_curvefold.metrics.measures import fold_angles
+from compas_curvefold.metrics.measures import unfolded_crease_fraction
 
 _TINY = 1e-300
 
@@ -71,21 +81,71 @@ def _developability(points, faces):
     }
 
 
-def _fidelity(result):
-    """Crease deviation and design coverage figures (None without design curves or edges along them)."""
-    along = np.isin(result.edge_kind, ["crease", "boundary"]) & (np.asarray(result.edge_curve) >= 0)
-    crease_edges = np.asarray(result.edges).reshape(-1, 2)[along]
-    if not len(result.design_curves) or not len(crease_edges):
-        return {"crease_deviation_max": None, "crease_deviation_rms": None, "design_coverage_max": None}
+def _design(result):
+    """The design polylines (rings closed) and the diagonal relative figures are fractions of."""
     design = _closed_polylines(result.design_curves, result.closed)
-    diagonal = bbox_diagonal(np.concatenate(design))
-    folded = as3d(result.folded)
-    deviation_max, deviation_rms = crease_deviation(edge_samples(folded, crease_edges), design, diagonal)
+    return design, (bbox_diagonal(np.concatenate(design)) if design else result.diagonal)
+
+
+def _fold_figures(result, angles):
+    """How the interior creases fold: per crease min/median/max |fold|, the least median, the unfolded fraction."""
+    edge_kind, edge_curve, count = (
+        np.asarray(result.edge_kind),
+        np.asarray(result.edge_curve),
+        len(result.design_curves),
+    )
+    folds = crease_folds(angles, edge_kind, edge_curve, count)
+    medians = [crease["median"] for crease in folds if crease["median"] is not None]
     return {
-        "crease_deviation_max": deviation_max,
-        "crease_deviation_rms": deviation_rms,
-        "design_coverage_max": design_coverage(folded[crease_edges], design, diagonal),
+        "crease_folds": folds,
+        "crease_fold_median_min": min(medians) if medians else None,
+        "unfolded_crease_fraction": unfolded_crease_fraction(angles, edge_kind, edge_curve, count),
     }
+
+
+def _crease_fidelity(result, design, diagonal):
+    """Each crease against its own design curve, the flat-sheet baseline, the gains and the design coverage."""
+    keys = ("crease_deviation_max", "crease_deviation_rms", "flat_crease_max", "flat_crease_rms")
+    figures = dict.fromkeys(keys + ("fidelity_gain_rms", "fidelity_gain_max", "design_coverage_max"))
+    figures["crease_report"] = []
+    along = np.asarray(result.edge_curve) >= 0
+    if not design or not along.any():
+        return figures
+    folded, edges = as3d(result.folded), np.asarray(result.edges).reshape(-1, 2)
+    polylines = crease_polylines(folded, edges, result.edge_curve, len(design))
+    own = crease_deviation_own(polylines, design, diagonal)
+    flat = flat_sheet_baseline(design, diagonal)
+    figures.update({key: own[key] for key in keys[:2]}, **{key: flat[key] for key in keys[2:]})
+    figures.update(fidelity_gains(flat, own))
+    figures["design_coverage_max"] = design_coverage(folded[edges[along]], design, diagonal)
+    worst_first = sorted(own["curves"], key=lambda curve: -curve["max"])
+    figures["crease_report"] = [
+        {"curve": c["curve"], "deviation_max": c["max"], "deviation_rms": c["rms"]} for c in worst_first
+    ]
+    return figures
+
+
+def _surface_fidelity(result, design, diagonal, untouched):
+    """The folded sheet against the target surface, and the flat-sheet baseline over the same region."""
+    figures = dict.fromkeys(("surface_deviation_max", "surface_deviation_rms", "flat_surface_rms", "surface_gain_rms"))
+    surface = getattr(result, "surface", None)
+    if surface is None:
+        return figures
+    faces = np.asarray(result.faces)
+    figures.update(surface_deviation(result.folded, faces, surface, diagonal))
+    if design:
+        region = None if untouched is None else sheet_samples(untouched, faces)
+        figures["flat_surface_rms"] = flat_surface_baseline(design, surface, diagonal, region)["flat_surface_rms"]
+        figures["surface_gain_rms"] = gain(figures["flat_surface_rms"], figures["surface_deviation_rms"])
+    return figures
+
+
+def _strip_figures(result, untouched):
+    """Pinched strips (shortest ruling over its untouched length) and faces crossing each other in 3D."""
+    edges = np.asarray(result.edges).reshape(-1, 2)
+    across = edges[np.asarray(result.edge_curve) < 0]
+    ratio = None if untouched is None else ruling_min_ratio(result.folded, untouched, across)
+    return {"ruling_min_ratio": ratio, "self_intersections": self_intersections(result.folded, result.faces)}
 
 
 def _baseline_figures(report, baseline):
@@ -117,10 +177,21 @@ def measure(result, baseline=None):
         ``vertices``, ``faces``, ``planarity_max``, ``planarity_rms``,
         ``angle_defect_max`` (radians), ``angle_defect_total`` (sum of
         ``|defect|``, radians), ``edge_length_drift_max``, ``flatness_max``,
-        ``flat_overlaps``, ``flat_clockwise_faces``, ``crease_deviation_max``,
-        ``crease_deviation_rms``, ``design_coverage_max`` (None without design
-        curves), ``fold_angle_error_max`` (degrees, recomputed dihedral vs
-        stored ``fold_angle``), ``assignment_errors``; with ``baseline`` also
+        ``flat_overlaps``, ``flat_clockwise_faces``; how the creases fold:
+        ``crease_folds`` (per interior crease ``curve``, ``edges``, ``min``,
+        ``median``, ``max`` of ``|fold|`` in degrees and the mountain, valley
+        and flat fractions), ``crease_fold_median_min``,
+        ``unfolded_crease_fraction`` (crease edges folded < 1 degree); fidelity,
+        each against what a flat sheet on the design's best-fit plane scores:
+        ``crease_deviation_max`` / ``_rms`` (every crease polyline from its own
+        design curve), ``flat_crease_max`` / ``_rms``, ``fidelity_gain_rms`` /
+        ``_max``, ``design_coverage_max``, ``crease_report`` (per curve, worst
+        first), ``surface_deviation_max`` / ``_rms`` (the folded sheet from the
+        target surface), ``flat_surface_rms``, ``surface_gain_rms`` (None
+        without design curves or a surface); ``ruling_min_ratio`` (shortest
+        ruling / its untouched length, with ``baseline``),
+        ``self_intersections``; ``fold_angle_error_max`` (degrees, recomputed
+        vs stored ``fold_angle``), ``assignment_errors``; with ``baseline`` also
         ``baseline_planarity_max``, ``planarity_gain``,
         ``baseline_angle_defect_total`` and ``angle_defect_total_ratio``.
         Plain Python ints and floats.
@@ -138,7 +209,12 @@ def measure(result, baseline=None):
     report["flatness_max"] = flatness(result.flat, result.diagonal)
     report["flat_overlaps"] = flat_overlaps(result.flat, faces)
     report["flat_clockwise_faces"] = clockwise_faces(result.flat, faces)
-    report.update(_fidelity(result))
+    design, diagonal = _design(result)
+    untouched = None if baseline is None else as3d(baseline[0])
+    report.update(_fold_figures(result, computed))
+    report.update(_crease_fidelity(result, design, diagonal))
+    report.update(_surface_fidelity(result, design, diagonal, untouched))
+    report.update(_strip_figures(result, untouched))
     report["fold_angle_error_max"] = _max(np.abs(computed - stored)[inner])
     report["assignment_errors"] = assignment_errors(folded, faces, edges, edge_faces, result.assignment, stored)
     if baseline is not None:

@@ -1,8 +1,14 @@
-"""The limits a result must meet, per mode, and the judge of a report against them."""
+"""The limits a result must meet, per mode, and the judge of a report against them.
+
+Every limit of exact mode is one a flat sheet laid on the design fails: the
+developability limits hold to round-off, and the fold limits ask every
+interior crease to fold (its median ``|fold|`` at least 2 degrees) and the
+sheet to follow the design and the target at least three times closer than a
+flat sheet on the design's best-fit plane does (DESIGN.md §3).
+"""
 
 from compas_curvefold.errors import InputError
 
-# The figures a result must meet, per mode: key -> (operator, limit).
 LIMITS = {
     "kangaroo": {
         "planarity_gain": (">=", 3.0),
@@ -25,8 +31,14 @@ LIMITS = {
         "design_coverage_max": ("<=", 0.03),
         "assignment_errors": ("==", 0),
         "flat_clockwise_faces": ("==", 0),
+        "crease_fold_median_min": (">=", 2.0),
+        "fidelity_gain_rms": (">=", 3.0),
+        "surface_gain_rms": (">=", 3.0),
+        "ruling_min_ratio": (">=", 0.05),
+        "self_intersections": ("==", 0),
     },
 }
+"""The figures a result must meet, per mode: report key -> (operator, limit)."""
 
 
 PASSES = {
@@ -53,15 +65,27 @@ def check_limits(report, mode):
     -------
     list of str
         One line per failure, such as ``"planarity_gain 2.1 < 3"``; empty when
-        the report passes. A figure that is absent or None (no baseline, no
-        design curves) is not judged; NaN fails.
+        the report passes.  A figure that is absent or None (no design curves
+        or target surface to judge by, a planar design) fails as "cannot be
+        judged": a result that cannot be judged never passes; NaN fails.
     """
     if mode not in LIMITS:
         raise InputError(f"unknown mode {mode!r}; use one of {', '.join(sorted(LIMITS))}")
     failures = []
     for key, (operator, limit) in LIMITS[mode].items():
         value = report.get(key)
-        if value is None or PASSES[operator](value, limit):
-            continue
-        failures.append(f"{key} {value:.3g} {_NEGATION[operator]} {limit:g}")
+        if value is None:
+            failures.append(f"{key} cannot be judged (no design curves, no target surface or a planar design)")
+        elif not PASSES[operator](value, limit):
+            failures.append(f"{key} {value:.3g} {_NEGATION[operator]} {limit:g}")
     return failures
+
+
+def failed_names(failures):
+    """The report keys named by the lines of :func:`check_limits`, in order."""
+    return [line.split(" ", 1)[0] for line in failures]
+
+
+def verdict(failures):
+    """The last line a run or a validation prints: ``all limits met`` or ``limits not met: <keys>``."""
+    return "all limits met" if not failures else "limits not met: " + ", ".join(failed_names(failures))

@@ -21,10 +21,9 @@ import shapely
 
 from compas_curvefold.geometry.vectors import as3d
 from compas_curvefold.geometry.vectors import dot_rows
-from compas_curvefold.geometry.vectors import unit_rows
 from compas_curvefold.mesh.topology import boundary_vertices
+from compas_curvefold.mesh.topology import edge_wings
 from compas_curvefold.mesh.topology import face_areas_signed
-from compas_curvefold.mesh.topology import face_normals
 
 # A computed fold angle smaller than this (degrees) carries no trustworthy sign.
 _SIGN_THRESHOLD = 1e-4
@@ -110,7 +109,13 @@ def clockwise_faces(flat, faces):
 
 
 def fold_angles(points, faces, edges, edge_faces):
-    """Signed fold angle of every edge, FOLD convention (module docstring).
+    """Signed fold angle of every edge, FOLD convention, measured edge-locally (module docstring).
+
+    The faces' normals are those of the two triangles at the edge
+    (:func:`~compas_curvefold.mesh.topology.edge_wings`), so a warped quad
+    cannot hide the sense of a fold; the angle is minus the dihedral of
+    :func:`dihedral_angles` (the exact solver's, so one convention holds for
+    the harness, the FOLD file and the solve).
 
     Parameters
     ----------
@@ -132,22 +137,10 @@ def fold_angles(points, faces, edges, edge_faces):
         two faces.
     """
     points = as3d(points)
-    faces = np.asarray(faces)
     edges = np.asarray(edges).reshape(-1, 2)
-    edge_faces = np.asarray(edge_faces).reshape(-1, 2)
-    inner = np.all(edge_faces >= 0, axis=1)
-    a, b = edges[inner, 0], edges[inner, 1]
-    first, other = edge_faces[inner, 0], edge_faces[inner, 1]
-    loop = faces[first]
-    forward = np.any((loop == a[:, None]) & (np.roll(loop, -1, axis=1) == b[:, None]), axis=1)
-    normals = face_normals(points, faces)
-    left = np.where(forward[:, None], normals[first], normals[other])
-    right = np.where(forward[:, None], normals[other], normals[first])
-    direction = unit_rows(points[b] - points[a])
-    sine = dot_rows(np.cross(left, right), direction)
-    cosine = dot_rows(left, right)
+    wings, inner = edge_wings(faces, edges, edge_faces)
     angles = np.zeros(len(edges))
-    angles[inner] = -np.degrees(np.arctan2(sine, cosine))
+    angles[inner] = -np.degrees(dihedral_angles(points, *wings)[0])
     return angles
 
 
@@ -164,12 +157,17 @@ def assign_mountain_valley(fold_angle, edge_kind):
     Returns
     -------
     (e,) str
-        ``"B"`` on boundary edges, else ``"V"`` (angle > 0), ``"M"`` (angle < 0)
-        or ``"F"`` (angle exactly 0: FOLD allows ``F`` only with angle 0).
+        ``"B"`` on boundary edges; on crease edges ``"F"`` where ``|angle|`` is
+        below :data:`FLAT_BELOW` (a sense that small is sign noise, DESIGN.md
+        §3), else ``"V"`` (angle > 0) or ``"M"`` (angle < 0); rulings keep
+        ``"M"`` / ``"V"`` with their small true angle (so the pattern refolds
+        from its angles), ``"F"`` only at exactly 0.
     """
     fold_angle = np.asarray(fold_angle, dtype=float)
+    edge_kind = np.asarray(edge_kind)
     folded = np.where(fold_angle > 0.0, "V", np.where(fold_angle < 0.0, "M", "F"))
-    return np.where(np.asarray(edge_kind) == "boundary", "B", folded)
+    folded = np.where((edge_kind == "crease") & (np.abs(fold_angle) < FLAT_BELOW), "F", folded)
+    return np.where(edge_kind == "boundary", "B", folded)
 
 
 def edge_lengths(points, edges):
@@ -333,3 +331,93 @@ def dihedral_angles(x, a, b, c, d):
     grad_b = -(foot_c[:, None] * grad_c + foot_d[:, None] * grad_d)
     grad_a = -(grad_c + grad_d + grad_b)
     return angle, (grad_a, grad_b, grad_c, grad_d)
+
+
+FLAT_BELOW = 0.5
+"""Degrees: a fold smaller than this carries no trustworthy sense (assignment ``F``)."""
+
+
+UNFOLDED_BELOW = 1.0
+"""Degrees: a crease edge folded less than this counts as unfolded (DESIGN.md §4)."""
+
+
+def _interior_crease_mask(edge_kind, edge_curve, curves_count):
+    edge_curve = np.asarray(edge_curve)
+    return (np.asarray(edge_kind) == "crease") & (edge_curve >= 1) & (edge_curve <= curves_count - 2)
+
+
+def crease_folds(fold_angle, edge_kind, edge_curve, curves_count, flat_below=FLAT_BELOW):
+    """How much every interior crease folds.
+
+    Parameters
+    ----------
+    fold_angle : (e,) float
+        Degrees, FOLD convention.
+    edge_kind : (e,) str
+    edge_curve : (e,) int
+        Design curve of every edge along a curve, -1 across strips.
+    curves_count : int
+        Number of design curves ``m``; curves ``1 .. m - 2`` are the interior creases
+        (0 and ``m - 1`` are the sheet's boundary).
+    flat_below : float
+        Degrees; edges below it count in ``flat_fraction`` (as ``F`` of
+        :func:`assign_creases`).
+
+    Returns
+    -------
+    list of dict
+        One per interior crease, in curve order: ``curve`` (int), ``edges`` (int),
+        ``min``, ``median``, ``max`` (of ``|fold|``, degrees), ``mountain_fraction``,
+        ``valley_fraction``, ``flat_fraction`` (fractions of the crease's edges; they
+        sum to 1). A crease with no edges gets None figures.
+    """
+    fold_angle = np.asarray(fold_angle, dtype=float)
+    edge_curve = np.asarray(edge_curve)
+    mask = _interior_crease_mask(edge_kind, edge_curve, curves_count)
+    out = []
+    for curve in range(1, curves_count - 1):
+        angles = fold_angle[mask & (edge_curve == curve)]
+        if not angles.size:
+            empty = dict.fromkeys(("min", "median", "max", "mountain_fraction", "valley_fraction", "flat_fraction"))
+            out.append({"curve": curve, "edges": 0, **empty})
+            continue
+        size = np.abs(angles)
+        flat = size < flat_below
+        out.append(
+            {
+                "curve": curve,
+                "edges": int(angles.size),
+                "min": float(size.min()),
+                "median": float(np.median(size)),
+                "max": float(size.max()),
+                "mountain_fraction": float(np.mean(~flat & (angles < 0.0))),
+                "valley_fraction": float(np.mean(~flat & (angles > 0.0))),
+                "flat_fraction": float(np.mean(flat)),
+            }
+        )
+    return out
+
+
+def unfolded_crease_fraction(fold_angle, edge_kind, edge_curve, curves_count, below=UNFOLDED_BELOW):
+    """Fraction of the interior crease edges folded less than ``below`` degrees.
+
+    Parameters
+    ----------
+    fold_angle : (e,) float
+        Degrees.
+    edge_kind : (e,) str
+    edge_curve : (e,) int
+    curves_count : int
+        Number of design curves (interior creases are ``1 .. m - 2``).
+    below : float
+        Degrees.
+
+    Returns
+    -------
+    float or None
+        1.0 for a flat sheet; None when there is no interior crease edge.
+    """
+    mask = _interior_crease_mask(edge_kind, edge_curve, curves_count)
+    if not mask.any():
+        return None
+    return float(np.mean(np.abs(np.asarray(fold_angle, dtype=float)[mask]) < below))

@@ -27,6 +27,8 @@ from compas_curvefold.kangaroo.unfold import UnfoldSettings
 from compas_curvefold.kangaroo.unfold import unfold
 from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.metrics.harness import measure
+from compas_curvefold.metrics.limits import check_limits
+from compas_curvefold.metrics.limits import failed_names
 from compas_curvefold.metrics.measures import assign_mountain_valley
 from compas_curvefold.metrics.measures import fold_angles
 
@@ -154,7 +156,6 @@ def _exact_stages(untouched, curves, surface, exact_settings, tell):
         iterations=solved.iterations,
         converged=bool(solved.converged),
         exact_seconds=solved.seconds,
-        crease_report=solved.crease_report,
     )
     return solved.mesh, solved.flat, figures, {"exact": exact_settings.as_dict()}, _prefixed("exact", solved.history)
 
@@ -219,6 +220,7 @@ def fold(
         settings=settings,
         found=list(model.found),
     )
+    report["limits_failed"] = failed_names(check_limits(report, mode))
     result.report = report
     result.history = history
     return result

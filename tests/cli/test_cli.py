@@ -2,6 +2,7 @@
 
 import json
 import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -18,6 +19,19 @@ from compas_curvefold.pipeline.cases import case_model
 FAST = ["--divisions", "8", "--iterations", "300", "--quiet"]
 
 
+def finished(code, out, capsys=None):
+    """Check a run's exit code and last line against its report: 0 and ``all limits met``, or 1 and the failures."""
+    report = json.loads((pathlib.Path(out) / "report.json").read_text())
+    failed = report["limits_failed"]
+    assert code == (1 if failed else 0), (code, failed)
+    if capsys is not None:
+        text = capsys.readouterr().out
+        last = text.strip().splitlines()[-1]
+        assert last == ("limits not met: " + ", ".join(failed) if failed else "all limits met")
+        return report, text
+    return report, ""
+
+
 @pytest.fixture(scope="module")
 def case_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("case") / "hypar_waves.3dm"
@@ -27,7 +41,8 @@ def case_file(tmp_path_factory):
 
 def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
     out = tmp_path / "demo"
-    assert main(["demo", "--out", str(out), *FAST]) == 0
+    code = main(["demo", "--out", str(out), *FAST])
+    _, text = finished(code, out, capsys)
     names = {"pattern.fold", "report.json", "result.3dm", "pattern.svg", "pattern.dxf", "preview.png", "report.html"}
     assert names <= set(os.listdir(out))
     report = json.loads((out / "report.json").read_text())
@@ -48,28 +63,29 @@ def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
         assert key in report
     curves = len(case_model(REFERENCE).curves)
     assert report["mode"] == "exact" and report["vertices"] == curves * 9
-    assert "max angle defect" in capsys.readouterr().out
+    assert "max angle defect" in text
 
 
 def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["run", str(case_file), "--out", str(out), *FAST]) == 0
-    capsys.readouterr()
+    finished(main(["run", str(case_file), "--out", str(out), *FAST]), out, capsys)
     code = main(["validate", str(out / "pattern.fold")])
     text = capsys.readouterr().out
     report = json.loads((out / "report.json").read_text())
     assert f"{report['planarity_max']:.3e}" in text
-    assert code in (0, 1) and (code == 0) == ("all limits met" in text)
+    assert code == (1 if report["limits_failed"] else 0)
+    assert text.strip().splitlines()[-1] == (
+        "limits not met: " + ", ".join(report["limits_failed"]) if code else "all limits met"
+    )
 
 
 def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
     args = ["--divisions", "6", "--iterations", "50"]
-    assert main(["run", str(case_file), "--out", str(tmp_path / "o"), *args, "--mode", "kangaroo"]) == 0
-    out = capsys.readouterr().out
+    code = main(["run", str(case_file), "--out", str(tmp_path / "o"), *args, "--mode", "kangaroo"])
+    _, out = finished(code, tmp_path / "o", capsys)
     assert "NurbsSurface on layer 'surface'" in out
     assert "develop" in out and "iterations" in out
-    assert main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]) == 0
-    out = capsys.readouterr().out
+    _, out = finished(main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]), tmp_path / "e", capsys)
     assert "mode exact" in out and "exact" in out and "levels" in out
 
 
@@ -210,7 +226,7 @@ def test_case_models_from_files_match_the_analytic_ones(case_file):
 def test_sheets_split_the_pattern_and_say_so_in_the_report(tmp_path):
     out = tmp_path / "sheets"
     sheets = ["--scale", "1:4", "--sheet", "297x210"]
-    assert main(["demo", "--case", "hypar-waves", "--out", str(out), *FAST, *sheets]) == 0
+    finished(main(["demo", "--case", "hypar-waves", "--out", str(out), *FAST, *sheets]), out)
     report = json.loads((out / "report.json").read_text())
     assert report["scale"] == 0.25
     assert report["sheets"]["sheets"] >= 2
@@ -237,8 +253,7 @@ def test_sheet_and_scale_problems_are_bad_input_with_nothing_written(extra, word
 
 def test_exact_mode_says_which_creases_moved_most(tmp_path, capsys):
     out = tmp_path / "exact"
-    assert main(["demo", "--out", str(out), "--mode", "exact", "--divisions", "6", "--quiet"]) == 0
-    text = capsys.readouterr().out
+    _, text = finished(main(["demo", "--out", str(out), "--mode", "exact", "--divisions", "6", "--quiet"]), out, capsys)
     report = json.loads((out / "report.json").read_text())
     worst = report["crease_report"][0]
     assert report["mode"] == "exact"
@@ -246,14 +261,31 @@ def test_exact_mode_says_which_creases_moved_most(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("name", ["hypar-arcs", "bump-rings", "bump-arcs", "saddle-bump-arcs", "cylinder-waves"])
-def test_run_meets_the_exact_limits_on_the_shipped_case_files(name, tmp_path, capsys):
-    """``curvefold run X.3dm`` (exact mode by default) on the reference case and four more, as a user runs it."""
-    from compas_curvefold.metrics.limits import check_limits
+def test_run_on_the_shipped_case_files_is_exactly_developable_and_says_what_fails(name, tmp_path, capsys):
+    """``curvefold run X.3dm`` (exact mode by default) as a user runs it: outputs written, the verdict last."""
     from compas_curvefold.pipeline.cases import case_path
 
     out = tmp_path / name
-    assert main(["run", case_path(name), "--out", str(out), "--quiet"]) == 0
-    report = json.loads((out / "report.json").read_text())
+    report, text = finished(main(["run", case_path(name), "--out", str(out), "--quiet"]), out, capsys)
     assert report["mode"] == "exact" and report["divisions"] == 32 and report["converged"] is True
-    assert check_limits(report, "exact") == []
-    assert "limit not met" not in capsys.readouterr().out
+    developability = {
+        "planarity_max",
+        "angle_defect_max",
+        "edge_length_drift_max",
+        "flat_overlaps",
+        "assignment_errors",
+    }
+    assert developability.isdisjoint(report["limits_failed"])
+    for name in report["limits_failed"]:
+        assert f"limit not met: {name} " in text
+
+
+def test_a_run_whose_sheet_does_not_fold_exits_1_naming_the_fold_limits(tmp_path, capsys):
+    """bump-rings comes back developable but unfolded: outputs are written and the exit code says it failed."""
+    from compas_curvefold.pipeline.cases import case_path
+
+    out = tmp_path / "flat"
+    code = main(["run", case_path("bump-rings"), "--out", str(out), "--divisions", "16", "--quiet"])
+    report, text = finished(code, out, capsys)
+    assert code == 1 and {"crease_fold_median_min", "fidelity_gain_rms"} <= set(report["limits_failed"])
+    assert (out / "pattern.fold").is_file() and (out / "preview.png").is_file()

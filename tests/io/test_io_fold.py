@@ -133,7 +133,7 @@ def test_validate_fold_agrees_with_measure(written, result):
     expected = metrics.measure(result, metrics.untouched_baseline(result))
     assert report["mode"] == "exact"
     assert {key: value for key, value in report.items() if key != "mode"} == expected
-    assert failures == []
+    assert [line.split()[0] for line in failures] == ["surface_gain_rms"]  # the reference has no target surface
     assert report["planarity_gain"] > 3
 
 
@@ -193,7 +193,8 @@ def test_foreign_file_gets_sensible_defaults(tmp_path, result):
     assert np.all(back.edge_kind[boundary] == "boundary") and np.all(back.edge_kind[~boundary] == "crease")
     assert np.all(back.edge_curve == -1) and back.design_curves == [] and back.units == "Millimeters"
     report, failures = validate_fold(path)
-    assert report["mode"] == "kangaroo" and failures == []
+    # without design curves nothing can be judged against the design: the file never passes
+    assert report["mode"] == "kangaroo" and "design_coverage_max" in [line.split()[0] for line in failures]
 
 
 def test_foreign_assignments_set_the_kinds(tmp_path, result):

@@ -59,6 +59,7 @@ DESIGN_LAYERS = [
     "flat_mountain",
     "flat_valley",
     "flat_boundary",
+    "flat_unfolded",
 ]
 
 
@@ -277,6 +278,7 @@ def expected_layer_counts(result):
         "flat_mountain": runs.count("M"),
         "flat_valley": runs.count("V"),
         "flat_boundary": 1,
+        "flat_unfolded": runs.count("F"),
     }
 
 

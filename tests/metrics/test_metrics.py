@@ -307,8 +307,14 @@ def test_measure_exact_strips_pass_exact_limits():
         diagonal = float(np.linalg.norm(np.ptp(np.concatenate(design), axis=0)))
         crease_vertices = np.unique(result.edges[result.edge_curve >= 0])
         assert metrics.crease_deviation(result.folded[crease_vertices], design, diagonal)[0] < 1e-14
-        assert metrics.check_limits(report, "exact") == []
         assert report["vertices"] == len(result.folded) and report["faces"] == len(result.faces)
+    # Both are exact, but only the reflected fold folds its crease: the cylinder strip's crease stays flat.
+    # Neither has a target surface, so the surface gain cannot be judged and fails.
+    judged = {}
+    for name, result in (("reflected", reflected_result()), ("cylinder", cylinder_result())):
+        judged[name] = metrics.check_limits(metrics.measure(result, metrics.untouched_baseline(result)), "exact")
+    assert [line.split()[0] for line in judged["reflected"]] == ["surface_gain_rms"]
+    assert [line.split()[0] for line in judged["cylinder"]] == ["crease_fold_median_min", "surface_gain_rms"]
     # Between its vertices a crease edge is a chord of its design curve: the sampled deviation is the chords' sag.
     report = metrics.measure(cylinder_result())
     sag = 1.0 - math.cos(1.6 / 8 / 2)
@@ -320,7 +326,11 @@ def test_measure_report_is_plain_json():
     result = reflected_result()
     report = metrics.measure(result, metrics.untouched_baseline(result))
     assert json.loads(json.dumps(report, allow_nan=False)) == report
-    assert all(type(value) in (int, float) for value in report.values())
+    plain = (int, float, type(None), list)
+    assert all(isinstance(value, plain) for value in report.values())
+    assert all(
+        type(value) in (int, float, str, type(None)) for crease in report["crease_folds"] for value in crease.values()
+    )
     assert {
         "baseline_planarity_max",
         "planarity_gain",
@@ -402,8 +412,9 @@ def test_check_limits_lines():
         "edge_length_drift_max 0.04 > 0.03",
         "flat_overlaps 2 != 0",
         "crease_deviation_max nan > 0.005",
+        "design_coverage_max cannot be judged (no design curves, no target surface or a planar design)",
     ]
-    assert metrics.check_limits({}, "exact") == []
+    assert len(metrics.check_limits({}, "exact")) == len(metrics.LIMITS["exact"])  # nothing to judge: nothing passes
     with pytest.raises(InputError, match="unknown mode"):
         metrics.check_limits(report, "magic")
 

@@ -53,8 +53,10 @@ def test_mountain_valley_follow_the_fold_angle_signs(folded):
     inner = result.edge_kind != "boundary"
     assert set(result.assignment[~inner]) == {"B"}
     signs = np.sign(result.fold_angle[inner])
-    assert np.all((result.assignment[inner] == "V") == (signs > 0))
-    assert np.all((result.assignment[inner] == "M") == (signs < 0))
+    flat = (result.edge_kind[inner] == "crease") & (np.abs(result.fold_angle[inner]) < 0.5)
+    assert np.all((result.assignment[inner] == "F") == flat)  # a sense below 0.5 degrees is noise (DESIGN §3)
+    assert np.all((result.assignment[inner] == "V") == ((signs > 0) & ~flat))
+    assert np.all((result.assignment[inner] == "M") == ((signs < 0) & ~flat))
 
 
 def test_mesh_spans_the_creases_in_order(folded):

@@ -7,7 +7,7 @@ Layers (DESIGN.md §4), each with its display colour:
 * ``folded_mesh``: the folded quad mesh;
 * ``rulings``: the folded rulings as lines ("ruling <j>");
 * ``flat_pattern``: the flat pattern as a quad mesh in the XY plane;
-* ``flat_mountain``, ``flat_valley``: one polyline per crease run ("crease <i>");
+* ``flat_mountain``, ``flat_valley``, ``flat_unfolded`` (folded < 0.5 degree): a polyline per crease run ("crease <i>");
 * ``flat_boundary``: the closed boundary loops ("boundary outer", "boundary hole").
 
 The flat pattern lies beside the model: shifted in +x so that it starts one
@@ -122,6 +122,7 @@ LAYER_COLOURS = {
     "flat_mountain": (255, 0, 0, 255),
     "flat_valley": (0, 0, 255, 255),
     "flat_boundary": (0, 0, 0, 255),
+    "flat_unfolded": (160, 160, 160, 255),
 }
 
 
@@ -227,7 +228,7 @@ def _add_flat_creases(add, result, flat, shift):
             "fold_angles_deg": json.dumps([float(a) for a in result.fold_angle[run.edges]]),
             **shift,
         }
-        layer = "flat_mountain" if run.assignment == "M" else "flat_valley"
+        layer = {"M": "flat_mountain", "V": "flat_valley"}.get(run.assignment, "flat_unfolded")
         add(layer, _polyline(flat[run.vertices]), f"crease {run.curve}", strings)
 
 

@@ -145,6 +145,7 @@ def chain(gh_module):
         divisions=DIVISIONS,
         iterations=ITERATIONS,
         mode="kangaroo",
+        surface=runs["CF_Hypar"]["surface"],
     )
     folded = runs["CF_DevelopableStrips"]["folded"]
     runs["CF_Unfold"] = gh_module.run("CF_Unfold", folded=folded, max_iterations=MAX_ITERATIONS)
