@@ -9,6 +9,7 @@ import sys
 
 from compas_curvefold import __version__
 from compas_curvefold.cli.cases import _cases
+from compas_curvefold.cli.check import _check
 from compas_curvefold.cli.run import _demo
 from compas_curvefold.cli.run import _printer
 from compas_curvefold.cli.run import _run
@@ -95,6 +96,11 @@ def _build_parser():
     run.add_argument("--surface-layer", default="surface")
     run.add_argument("--crease-layer", default="creases")
     solve_options(run)
+    check = commands.add_parser("check", help="what a design asks of a fold, before solving (exit 1: cannot fold)")
+    check.add_argument("input", nargs="?", default=None, help="the .3dm file")
+    check.add_argument("--case", default=None, help="a built-in case instead of a file (see 'curvefold cases')")
+    check.add_argument("--surface-layer", default="surface")
+    check.add_argument("--crease-layer", default="creases")
     validate = commands.add_parser("validate", help="re-measure a result from its pattern.fold")
     validate.add_argument("fold", help="path to pattern.fold")
     serve = commands.add_parser("serve", help="Hops server for Grasshopper / Rhino.Compute")
@@ -116,6 +122,8 @@ def main(argv=None):
             return _validate(args)
         if args.command == "cases":
             return _cases()
+        if args.command == "check":
+            return _check(args)
         if args.command == "serve":
             from compas_curvefold.grasshopper.hops.server import serve
 

@@ -27,11 +27,16 @@ states.
 
 import os
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
+from typing import Optional
 
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry import pattern as patterns
 from compas_curvefold.geometry import surfaces
+from compas_curvefold.geometry.construct import construct_pleat
+from compas_curvefold.geometry.construct import midline_surface
+from compas_curvefold.geometry.curves import CreaseCurve
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 """The folder of the built-in case files, ``compas_curvefold/data`` (in a source tree a link to ``data/``)."""
@@ -50,16 +55,19 @@ class Case:
     description : str
     surface : callable
         () -> target surface.
-    pattern : callable
-        () -> CreasePattern.
+    pattern : callable or None
+        () -> CreasePattern, flowed onto the surface; None when ``curves`` gives the creases.
     filename : str
         The .3dm file in ``data/``.
+    curves : callable, optional
+        () -> list of CreaseCurve: creases given in 3D (an exact construction), not flowed from a pattern.
     """
 
     description: str
     surface: Callable
-    pattern: Callable
+    pattern: Optional[Callable]
     filename: str
+    curves: Optional[Callable] = None
 
 
 CASES = {
@@ -111,19 +119,73 @@ CASES = {
         lambda: patterns.parallel_waves(count=7, amplitude=0.02),
         "cylinder_waves.3dm",
     ),
+    "hypar-strong-arcs": Case(
+        "strong hyperbolic paraboloid z = 0.3 a b (rise 60 % of the span), 6 concentric arcs (40 degree sweep)",
+        lambda: strong_hypar(),
+        lambda: patterns.concentric_arcs(count=6, sweep=40.0),
+        "hypar_strong_arcs.3dm",
+    ),
+    "hypar-pleat-rings": Case(
+        "strong hyperbolic paraboloid z = 0.3 a b, circular pleat: 6 rings around a hole",
+        lambda: strong_hypar(),
+        lambda: patterns.concentric_rings(count=6, hole=0.3),
+        "hypar_pleat_rings.3dm",
+    ),
+    "freeform-arcs": Case(
+        "freeform with K < 0 and K > 0 regions (saddle-bump, height 0.25), 6 arcs",
+        lambda: surfaces.saddle_bump(size=1.0, height=0.25),
+        lambda: patterns.concentric_arcs(count=6),
+        "freeform_arcs.3dm",
+    ),
+    "reflected-pleat": Case(
+        "known exact fold: a 7-crease pleat of reflected cylinders (folds +50 / -25 degrees mid-crease)",
+        lambda: reflected_pleat_surface(),
+        None,
+        "reflected_pleat.3dm",
+        curves=lambda: reflected_pleat_curves(),
+    ),
 }
+"""The built-in cases by name.  The last four are strongly curved: their design curves lie off their
+joint best-fit plane by 9.4 % (hypar-strong-arcs), 10.0 %, 10.3 % and 13.7 % of their diagonal."""
 
+
+STRONGLY_CURVED = ("hypar-strong-arcs", "hypar-pleat-rings", "freeform-arcs", "reflected-pleat")
+"""The cases whose design lies off its best-fit plane by at least 8 % of its diagonal."""
 
 REFERENCE = "hypar-arcs"
 """The reference case: default of ``curvefold demo`` and :func:`built_in_case`."""
 
 
 def case_model(name):
-    """The model of a built-in case made directly from its surface and pattern (no file)."""
+    """The model of a built-in case made directly from its surface and pattern or curves (no file)."""
+    from compas_curvefold.pipeline.model import Model
     from compas_curvefold.pipeline.model import model_from_pattern
 
     case = _case(name)
+    if case.curves is not None:
+        return Model(case.curves(), case.surface(), "Meters", name)
     return model_from_pattern(case.surface(), case.pattern(), name=name)
+
+
+def strong_hypar():
+    """The strong hypar z = 0.3 a b over a, b in [-1, 1] (plan 1 x 1, corners at +-0.3)."""
+    return surfaces.HyparSurface(size=1.0, height=0.3, form="corners")
+
+
+@lru_cache(maxsize=1)
+def _reflected_pleat():
+    """The known exact fold of ``reflected-pleat``: 7 creases of reflected cylinders (built once)."""
+    return construct_pleat("cylinder", creases=7, fold=(50.0, -25.0))
+
+
+def reflected_pleat_curves():
+    """The known exact fold's curves (boundary, 7 creases, boundary) as design creases."""
+    return [CreaseCurve(c.copy(), closed=False, name=f"crease {i}") for i, c in enumerate(_reflected_pleat().curves3d)]
+
+
+def reflected_pleat_surface():
+    """The known exact fold's target: a cubic NURBS surface through its boundaries and strip midlines."""
+    return midline_surface(_reflected_pleat())
 
 
 def _case(name):

@@ -21,6 +21,7 @@ from compas_curvefold.errors import InputError
 from compas_curvefold.exact.levels import develop_exact
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.geometry.foldability import check_design
 from compas_curvefold.kangaroo.develop import DevelopSettings
 from compas_curvefold.kangaroo.develop import develop
 from compas_curvefold.kangaroo.unfold import UnfoldSettings
@@ -220,6 +221,8 @@ def fold(
         settings=settings,
         found=list(model.found),
     )
+    if model.surface is not None:
+        report["foldability"] = check_design(curves, model.surface).as_dict()
     report["limits_failed"] = failed_names(check_limits(report, mode))
     result.report = report
     result.history = history

@@ -14,6 +14,17 @@ import numpy as np
 STORE = pathlib.Path(__file__).resolve().parents[1] / "data" / "stored_results.npz"
 DIVISIONS = 12
 MODES = ("kangaroo", "exact")
+CASES = (
+    "hypar-arcs",
+    "hypar-waves",
+    "hypar-rings",
+    "saddle-waves",
+    "bump-rings",
+    "bump-arcs",
+    "saddle-bump-arcs",
+    "cylinder-waves",
+)
+"""The cases pinned (the built-in cases when results were first stored)."""
 FIGURES = ("planarity_max", "angle_defect_max", "edge_length_drift_max", "crease_deviation_max", "iterations")
 
 
@@ -28,8 +39,6 @@ def compute(name, mode):
 
 def write():
     """Compute every case in both modes and store them."""
-    from compas_curvefold.pipeline.cases import CASES
-
     arrays, figures = {}, {}
     for name in CASES:
         for mode in MODES:

@@ -6,18 +6,14 @@ another numpy (other platforms, Python 3.9) they must agree to 1e-9 of the diago
 
 import numpy as np
 import pytest
-from helpers.stored_results import MODES
 from helpers.stored_results import compute
 from helpers.stored_results import load
-
-from compas_curvefold.pipeline.cases import CASES
 
 ARRAYS, META = load()
 SAME_NUMPY = META["numpy"] == np.__version__
 
 
-@pytest.mark.parametrize("mode", MODES)
-@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize("name, mode", [key.split("/") for key in META["figures"]])
 def test_results_are_the_stored_ones(name, mode):
     folded, flat, figures = compute(name, mode)
     stored_folded, stored_flat = ARRAYS[f"{name}/{mode}/folded"], ARRAYS[f"{name}/{mode}/flat"]
