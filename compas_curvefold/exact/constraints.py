@@ -7,6 +7,7 @@ diagonal (:class:`~compas_curvefold.exact.levels.Scale`).
 import numpy as np
 
 from compas_curvefold.exact.linalg import _Assembler
+from compas_curvefold.geometry.vectors import cross_rows
 from compas_curvefold.mesh.topology import boundary_vertices
 
 _TINY = 1e-300
@@ -15,15 +16,6 @@ _TINY = 1e-300
 def _corners(faces):
     """Corner index arrays (4f,): the corner's vertex, the next and the previous vertex of its face."""
     return faces.ravel(), np.roll(faces, -1, axis=1).ravel(), np.roll(faces, 1, axis=1).ravel()
-
-
-def _cross(a, b):
-    """Row-wise cross products of (m, 3) arrays."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
 
 
 def _dot(a, b):
@@ -39,12 +31,12 @@ def corner_angles(x, vertex, nxt, prv):
     in ``b`` with ``n = a x b``.
     """
     a, b = x[nxt] - x[vertex], x[prv] - x[vertex]
-    n = _cross(a, b)
+    n = cross_rows(a, b)
     sine = np.sqrt(_dot(n, n))
     angle = np.arctan2(sine, _dot(a, b))
     safe = np.maximum(sine, _TINY)
-    grad_a = _cross(a, n) / (_dot(a, a) * safe)[:, None]
-    grad_b = _cross(n, b) / (_dot(b, b) * safe)[:, None]
+    grad_a = cross_rows(a, n) / (_dot(a, a) * safe)[:, None]
+    grad_b = cross_rows(n, b) / (_dot(b, b) * safe)[:, None]
     return angle, -(grad_a + grad_b), grad_a, grad_b
 
 
@@ -52,7 +44,7 @@ def quad_volumes(x, faces):
     """Tetrahedron volumes (x6) of the quads' corners (f,) and their gradients (f, 4, 3)."""
     p = x[faces]
     e1, e2, e3 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
-    g1, g2, g3 = _cross(e2, e3), _cross(e3, e1), _cross(e1, e2)
+    g1, g2, g3 = cross_rows(e2, e3), cross_rows(e3, e1), cross_rows(e1, e2)
     volume = _dot(e1, g1)
     return volume, np.stack([-(g1 + g2 + g3), g1, g2, g3], axis=1)
 
@@ -64,7 +56,7 @@ def corner_sines(x, faces):
     over; a convex quad, whose rulings do not cross, has all four positive.
     """
     p = x[faces]
-    normal = _cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    normal = cross_rows(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
     normal /= np.maximum(np.linalg.norm(normal, axis=1), _TINY)[:, None]
     a, b = np.roll(p, -1, axis=1) - p, np.roll(p, 1, axis=1) - p
     lengths = np.linalg.norm(a, axis=2) * np.linalg.norm(b, axis=2)
@@ -117,7 +109,7 @@ class Constraints:
         p = x[self.faces]
         d1, d2 = p[:, 2] - p[:, 0], p[:, 3] - p[:, 1]
         self.face_scale = (
-            np.linalg.norm(_cross(d1, d2), axis=1) * 0.5 * (np.linalg.norm(d1, axis=1) + np.linalg.norm(d2, axis=1))
+            np.linalg.norm(cross_rows(d1, d2), axis=1) * 0.5 * (np.linalg.norm(d1, axis=1) + np.linalg.norm(d2, axis=1))
         )
 
     def __call__(self, x, jacobian=True):

@@ -92,6 +92,7 @@ from compas_curvefold.exact.phases import _Solver
 from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.vectors import cross_rows
 from compas_curvefold.mesh.layout import counter_clockwise
 from compas_curvefold.mesh.layout import lay_out_faces
 from compas_curvefold.mesh.layout import layout_face
@@ -105,15 +106,6 @@ _TINY = 1e-300
 
 # Rejected SQP steps in a row after which a level refined from a coarser one stops (it starts near its optimum).
 _PATIENCE = 3
-
-
-def _cross(a, b):
-    """Row-wise cross products of (m, 3) arrays."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
 
 
 class _Scale:
@@ -157,7 +149,7 @@ def pleated_start(mesh, x, tilt):
 def _vertex_normals(x, faces):
     """Unit vertex normals (n, 3): sums of the quads' diagonal cross products."""
     p = x[faces]
-    normal = _cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    normal = cross_rows(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
     total = np.zeros_like(x)
     for corner in range(faces.shape[1]):
         np.add.at(total, faces[:, corner], normal)

@@ -33,3 +33,12 @@ def rms(values):
     """Root mean square of an array (0.0 when empty)."""
     values = np.asarray(values, dtype=float)
     return float(np.sqrt(np.mean(values**2))) if values.size else 0.0
+
+
+def cross_rows(a, b):
+    """Row-wise cross products of ``(m, 3)`` arrays (broadcasting), component by component."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out

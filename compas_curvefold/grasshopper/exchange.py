@@ -35,6 +35,7 @@ import math
 import numpy as np
 
 from compas_curvefold import __version__
+from compas_curvefold._json import json_ready
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.curves import prepare_creases
@@ -197,24 +198,9 @@ def deviation_colours(values):
     return np.rint(low + t[:, None] * (high - low)).astype(int)
 
 
-def _jsonable(value):
-    """A JSON-ready copy: numpy arrays and scalars to Python lists and numbers, NaN and infinities to None."""
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, np.ndarray) and value.dtype.kind in "biuf" and np.all(np.isfinite(value)):
-        return value.tolist()
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def json_text(value):
     """``value`` (a report: dicts, lists, numbers, numpy values) as indented JSON text."""
-    return json.dumps(_jsonable(value), indent=1)
+    return json.dumps(json_ready(value), indent=1)
 
 
 def _strip_shapes(n_vertices, n_faces):
@@ -273,7 +259,7 @@ def strip_to_compas(strip, **attributes):
     ``StripMesh.to_compas``; the vertices keep their float64 coordinates.
     """
     mesh = strip.to_compas()
-    mesh.attributes.update(_jsonable(attributes))
+    mesh.attributes.update(json_ready(attributes))
     return mesh
 
 

@@ -27,10 +27,10 @@ import uuid
 import numpy as np
 
 from compas_curvefold import __version__
+from compas_curvefold._json import json_ready
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.geometry.surfaces import NurbsTargetSurface
-from compas_curvefold.io.report_json import _plain
 from compas_curvefold.mesh.topology import edge_faces_for
 from compas_curvefold.metrics.harness import measure
 from compas_curvefold.metrics.harness import untouched_baseline
@@ -119,9 +119,9 @@ def fold_document(result, creator=f"compas_curvefold {__version__}"):
         "curvefold:design_curves": [np.asarray(curve, dtype=float).tolist() for curve in result.design_curves],
         "curvefold:surface": None if result.surface is None else result.surface.to_nurbs().to_data(),
         "curvefold:closed": bool(result.closed),
-        "curvefold:mode": _plain(result.report.get("mode")),
+        "curvefold:mode": json_ready(result.report.get("mode")),
         "curvefold:units": str(result.units),
-        "curvefold:report": _plain(result.report),
+        "curvefold:report": json_ready(result.report),
     }
 
 

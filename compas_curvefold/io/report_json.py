@@ -1,26 +1,11 @@
 """``report.json``: the harness figures, inputs and settings, and the per-iteration history, as strict JSON."""
 
-import math
-
-import numpy as np
+from compas_curvefold._json import json_ready
 
 
 def write_report_json(path, result):
-    """``report.json``: the metrics, inputs and settings, and the per-iteration history."""
+    """``report.json``: the metrics, inputs and settings, and the per-iteration history (NaN written as null)."""
     import json
 
     with open(path, "w") as f:
-        json.dump({**_plain(result.report), "history": result.history}, f, indent=1)
-
-
-def _plain(value):
-    """A JSON-ready copy of a report value: numpy to Python types, non-finite floats to None."""
-    if isinstance(value, dict):
-        return {str(key): _plain(item) for key, item in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(item) for item in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
+        json.dump(json_ready({**result.report, "history": result.history}), f, indent=1, allow_nan=False)

@@ -20,6 +20,7 @@ import numpy as np
 import shapely
 
 from compas_curvefold.geometry.vectors import as3d
+from compas_curvefold.geometry.vectors import cross_rows
 from compas_curvefold.geometry.vectors import dot_rows
 from compas_curvefold.mesh.topology import boundary_vertices
 from compas_curvefold.mesh.topology import edge_wings
@@ -289,15 +290,6 @@ def flat_overlaps(flat, faces, tol=1e-9):
 _TINY = 1e-300
 
 
-def _cross(a, b):
-    """Row-wise cross products of (m, 3) arrays."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
-
-
 def _rowdot(a, b):
     """Row-wise dot products of (m, 3) arrays by ``einsum`` (the exact solver's Jacobians are built on these values)."""
     return np.einsum("ij,ij->i", a, b)
@@ -320,10 +312,10 @@ def dihedral_angles(x, a, b, c, d):
         With respect to a, b, c and d.
     """
     e = x[b] - x[a]
-    n1, n2 = _cross(e, x[c] - x[a]), _cross(x[d] - x[a], e)
+    n1, n2 = cross_rows(e, x[c] - x[a]), cross_rows(x[d] - x[a], e)
     length2 = _rowdot(e, e)
     length = np.sqrt(length2)
-    angle = np.arctan2(_rowdot(_cross(n1, n2), e) / np.maximum(length, _TINY), _rowdot(n1, n2))
+    angle = np.arctan2(_rowdot(cross_rows(n1, n2), e) / np.maximum(length, _TINY), _rowdot(n1, n2))
     grad_c = -(length / np.maximum(_rowdot(n1, n1), _TINY))[:, None] * n1
     grad_d = -(length / np.maximum(_rowdot(n2, n2), _TINY))[:, None] * n2
     foot_c = _rowdot(x[c] - x[a], e) / np.maximum(length2, _TINY)
