@@ -195,3 +195,31 @@ class Constraints:
             blocks.append((row, _vertex_columns(np.roll(ring, -1)).ravel(), g))
             blocks.append((row, _vertex_columns(ring).ravel(), -g))
         return blocks
+
+
+class Homotopy:
+    """Constraints ``c(x) - t c(x0)``: from the start ``x0`` (``t = 1``, met) to the exact constraints (``t = 0``).
+
+    Projecting step by step while ``t`` falls keeps the path near the start:
+    from a deep pleat it ends on a folded exact state, where one projection
+    from the pleat lands on the flat sheet or stalls (rings).
+
+    Parameters
+    ----------
+    constraints : Constraints
+    x0 : (n, 3) float
+        Scaled start positions.
+    """
+
+    def __init__(self, constraints, x0):
+        self.constraints = constraints
+        self.c0 = constraints(x0, jacobian=False)
+        self.t = 1.0
+        self.ring = constraints.ring
+
+    def __call__(self, x, jacobian=True):
+        """Shifted residuals (m,) and, when asked, the Jacobian of the constraints (m, 3n) csr."""
+        if not jacobian:
+            return self.constraints(x, jacobian=False) - self.t * self.c0
+        c, A = self.constraints(x)
+        return c - self.t * self.c0, A

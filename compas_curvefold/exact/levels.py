@@ -82,6 +82,7 @@ bends it.
 
 import time
 from dataclasses import dataclass
+from dataclasses import replace
 
 import numpy as np
 
@@ -93,8 +94,7 @@ from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.vectors import cross_rows
-from compas_curvefold.mesh.layout import counter_clockwise
-from compas_curvefold.mesh.layout import lay_out_faces
+from compas_curvefold.mesh.layout import isometric_layout
 from compas_curvefold.mesh.layout import layout_face
 from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.mesh.topology import crease_edges
@@ -106,6 +106,10 @@ _TINY = 1e-300
 
 # Rejected SQP steps in a row after which a level refined from a coarser one stops (it starts near its optimum).
 _PATIENCE = 3
+
+
+# Rejected SQP steps in a row after which a solve from a deep pleated start stops.
+_FOLDED_PATIENCE = 30
 
 
 class _Scale:
@@ -246,21 +250,27 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
     if start is None:
         levels = [strip_mesh(curves, d) for d in division_levels(mesh.divisions, settings.coarsest)[:-1]] + levels
     first = levels[0]
-    x = scale(first.vertices, inverse=True) if start is None else scale(_checked_start(start, mesh), inverse=True)
-    starts = [x] + ([pleated_start(first, x, settings.pleat)] if settings.pleat > 0 else [])
+    x0 = scale(first.vertices, inverse=True) if start is None else scale(_checked_start(start, mesh), inverse=True)
     progress = progress or (lambda i, total: None)
     solver = _Solver(settings, clock)
-    solver.use(_problem(first, scaled_curves, scale, x, settings, surface, starts[-1]))
-    x, mu = solver.best_of(starts, settings.damping)
+
+    def runs(starts, level_settings):
+        return [(x, _problem(first, scaled_curves, scale, x, level_settings, surface, x)) for x in starts]
+
+    plain = [x0] + ([pleated_start(first, x0, settings.pleat)] if settings.pleat > 0 else [])
+    x, mu = solver.best_of(runs(plain, settings), settings.damping)
+    level_settings = settings
+    if settings.fold_starts and not solver.folded(x):
+        x, mu, level_settings = _folded_solve(solver, first, x0, x, mu, settings, surface, runs)
     progress(1, len(levels))
     for level, (coarse, fine) in enumerate(zip(levels[:-1], levels[1:])):
         x = prolong(x, coarse, fine)
-        solver.use(_problem(fine, scaled_curves, scale, x, settings, surface, x))
-        x, mu = solver.best_of([x], mu, _PATIENCE)
+        solver.use(_problem(fine, scaled_curves, scale, x, level_settings, surface, x))
+        x, mu = solver.best_of([(x, solver.problem)], mu, _PATIENCE)
         progress(level + 2, len(levels))
     x, converged = solver.polish(x)
     folded = scale(x)
-    flat = counter_clockwise(lay_out_faces(folded, mesh.faces, layout_face(mesh, folded)), mesh.faces)
+    flat = isometric_layout(folded, mesh.faces, layout_face(mesh, folded))
     return ExactResult(
         mesh.with_vertices(folded),
         flat,
@@ -269,6 +279,39 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         bool(converged),
         time.perf_counter() - clock,
     )
+
+
+def _folded_solve(solver, first, x0, x, mu, settings, surface, runs):
+    """Deep pleated starts when the solve came back unfolded: the folded result, or the unfolded one when none holds.
+
+    Every tilt of ``settings.fold_starts``, in both mountain/valley phases,
+    is followed along the homotopy to the constraints and optimised with the
+    target surface in the objective (``folded_surface``) and the fold bound
+    at ``folded_fold_min``.  The best sound one is kept when it is feasible
+    and folded; its settings then solve the finer levels.
+
+    Returns
+    -------
+    x : (n, 3) float
+    mu : float
+    settings : ExactSettings
+        The settings the finer levels solve with.
+    """
+    unfolded = solver.problem
+    folded_settings = replace(
+        settings,
+        surface=settings.folded_surface if surface is not None else 0.0,
+        fold_min=settings.folded_fold_min,
+        objective_tol=settings.folded_objective_tol,
+    )
+    deep = [pleated_start(first, x0, sense * tilt) for tilt in settings.fold_starts for sense in (1.0, -1.0)]
+    solver.settings = folded_settings
+    found, found_mu = solver.best_of(runs(deep, folded_settings), settings.damping, _FOLDED_PATIENCE, settings.homotopy)
+    if solver.feasible_at(found) and solver.sound(found) and solver.folded(found):
+        return found, found_mu, folded_settings
+    solver.settings = settings
+    solver.use(unfolded)
+    return x, mu, settings
 
 
 def fold_senses(mesh, x):

@@ -4,11 +4,15 @@ import time
 
 import numpy as np
 
+from compas_curvefold.exact.constraints import Homotopy
 from compas_curvefold.exact.constraints import corner_sines
 from compas_curvefold.exact.linalg import _STABLE_DAMPING
 from compas_curvefold.exact.linalg import kkt_step
 from compas_curvefold.exact.linalg import projection_step
+from compas_curvefold.mesh.topology import crease_edges
+from compas_curvefold.mesh.topology import crease_hinges
 from compas_curvefold.metrics.measures import angle_defects
+from compas_curvefold.metrics.measures import dihedral_angles
 from compas_curvefold.metrics.measures import face_planarity
 
 _TINY = 1e-300
@@ -24,6 +28,12 @@ _ROUND_OFF = 1e-15
 
 # Accepted projection steps that must halve the residual between them, or the projection gives up.
 _STALL = 10
+
+
+# A homotopy step's projection: its tolerance and its largest number of tries (the last step, to the exact
+# constraints, gets the settings' ``max_iterations``).
+_HOMOTOPY_TOL = 1e-8
+_HOMOTOPY_STEPS = 50
 
 
 # Second-order corrections of an SQP step (with its own factorisation) before projection steps take over.
@@ -57,7 +67,10 @@ class _Solver:
 
     def use(self, problem):
         """Solve the given level from now on."""
+        self.problem = problem
         self.faces = np.asarray(problem.mesh.faces)
+        self.hinges = crease_hinges(problem.mesh)
+        self.hinge_curve = np.asarray(problem.mesh.edge_curve)[crease_edges(problem.mesh)]
         self.constraints = problem.constraints
         self.objective = problem.objective
         self.divisions = problem.divisions
@@ -220,25 +233,77 @@ class _Solver:
             figures = self.record(2, x, c, self.value(x), float(np.linalg.norm(dx, axis=1).max()), damping)
         return x, self.feasible(figures)
 
-    def best_of(self, starts, mu, patience=np.inf):
-        """Projection and SQP (see :meth:`optimise`) from every start.
+    def sound(self, x):
+        """Every quad convex (rulings do not cross) and no crease folded past ``fold_max`` degrees."""
+        if not self.convex(x):
+            return False
+        angle, _ = dihedral_angles(x, *self.hinges)
+        return bool(np.degrees(np.abs(angle)).max(initial=0.0) < self.settings.fold_max)
 
-        Returns the scaled positions that end closest to the design and the
-        damping their SQP ended with.
+    def feasible_at(self, x):
+        """The constraints hold at x to ``optimise_tol``."""
+        return bool(np.abs(self.constraints(x, jacobian=False)).max(initial=0.0) <= self.settings.optimise_tol)
+
+    def folded(self, x):
+        """Every interior crease's median fold is at least ``folded_below`` degrees."""
+        angle, _ = dihedral_angles(x, *self.hinges)
+        curve = self.hinge_curve
+        medians = [np.median(np.abs(angle[curve == i])) for i in np.unique(curve)]
+        return bool(np.degrees(min(medians, default=np.inf)) >= self.settings.folded_below)
+
+    def follow_homotopy(self, x, steps):
+        """Project along ``c(x) - t c(x_start)`` while ``t`` falls from 1 to 0 in ``steps`` steps."""
+        exact = self.constraints
+        self.constraints = Homotopy(exact, x)
+        try:
+            for t in np.linspace(1.0, 0.0, int(steps) + 1)[1:]:
+                self.constraints.t = t
+                x, _ = self.project(x, _HOMOTOPY_TOL, _HOMOTOPY_STEPS if t > 0 else int(self.settings.max_iterations))
+        finally:
+            self.constraints = exact
+        return x
+
+    def best_of(self, runs, mu, patience=np.inf, homotopy=0):
+        """Projection (along a homotopy of ``homotopy`` steps, if any) and SQP from every start.
+
+        Parameters
+        ----------
+        runs : list of (x, problem)
+            Scaled start positions and the level problem to solve from them
+            (each start has its own fold senses).
+        mu : float
+            Initial damping of the SQP.
+        patience : float
+            Rejected SQP steps in a row before it stops.
+        homotopy : int
+            Steps of :meth:`follow_homotopy` before the projection (0: none).
+
+        Returns
+        -------
+        x : (n, 3) float
+            The sound result (convex quads, folds under ``fold_max``) that ends
+            closest to the design, or the closest of all when none is sound.
+        mu : float
+            The damping its SQP ended with.
         """
         s = self.settings
-        best, best_value, best_start, best_mu = None, (np.inf, np.inf), 0, mu
-        for index, x in enumerate(starts):
+        best, best_value, best_run, best_mu = None, (True, np.inf, np.inf), 0, mu
+        for index, (x, problem) in enumerate(runs):
             self.start = index
+            self.use(problem)
             c = self.constraints(x, jacobian=False)
             self.record(0, x, c, self.value(x), 0.0, 0.0)
+            if homotopy:
+                x = self.follow_homotopy(x, homotopy)
             x, residual = self.project(x, s.optimise_tol, int(s.max_iterations), phase=0)
             ended = mu
             if residual <= s.optimise_tol:
                 x, ended = self.optimise(x, mu, patience)
-            value = self.value(x) if residual <= s.optimise_tol and self.convex(x) else np.inf
-            key = (value, residual)
+            feasible = residual <= s.optimise_tol
+            value = self.value(x) if feasible and self.convex(x) else np.inf
+            key = (not (feasible and self.sound(x)), value, residual)
             if best is None or key < best_value:
-                best, best_value, best_start, best_mu = x, key, index, ended
-        self.start = best_start
+                best, best_value, best_run, best_mu = x, key, index, ended
+        self.start = best_run
+        self.use(runs[best_run][1])
         return best, best_mu

@@ -50,6 +50,29 @@ class ExactSettings:
         quads into triangles, whose planarity is degenerate.
     spacing_min : float
         Smallest length of a crease edge, as a fraction of its untouched length.
+    fold_starts : tuple of float
+        Strip tilts, degrees, of the deep pleated starts (each in both
+        mountain/valley phases) tried on the coarsest level when the solve
+        from the plain and the ``pleat`` starts comes back unfolded (an
+        interior crease's median fold under ``folded_below``); empty: never.
+        A deep pleat keeps the fold: the minimum-norm projection from a
+        shallow one lands on the flat sheet.
+    homotopy : int
+        Steps of the projection from a deep pleated start along
+        ``c(x) - t c(x_start)``, ``t`` from 1 to 0 (a bare projection from
+        such a start stalls on rings).
+    folded_surface : float
+        Weight of the target surface in the objective of a solve from a deep
+        pleated start (the pleated sheet should zigzag about the target).
+    folded_fold_min : float
+        ``fold_min`` of a solve from a deep pleated start, degrees.
+    folded_objective_tol : float
+        ``objective_tol`` of a solve from a deep pleated start (its SQP deepens
+        the folds towards the design and the target in many small steps).
+    folded_below : float
+        A crease whose median fold is smaller, degrees, counts as unfolded.
+    fold_max : float
+        Largest fold of a sound result, degrees (with convex quads).
     pleat : float
         Tilt of the strips, degrees, of a second, pleated start (0: only the
         start as given); the solve keeps whichever start ends closer to the design.
@@ -85,6 +108,13 @@ class ExactSettings:
     spacing: float = 1.0
     spacing_min: float = 0.25
     pleat: float = 12.0
+    fold_starts: tuple = (20.0, 30.0, 40.0)
+    homotopy: int = 20
+    folded_surface: float = 1.0
+    folded_fold_min: float = 5.0
+    folded_objective_tol: float = 1e-5
+    folded_below: float = 2.0
+    fold_max: float = 120.0
     convexity: float = 0.05
     damping: float = 1.0
     regularisation: float = 1e-12
@@ -108,6 +138,12 @@ class ExactSettings:
             raise InputError(f"spacing_min is {self.spacing_min}; give a fraction from 0 to 1")
         if not 0.0 <= self.pleat < 60.0:
             raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
+        if not all(0.0 < tilt < 60.0 for tilt in self.fold_starts):
+            raise InputError(f"fold_starts are {self.fold_starts} degrees; give strip tilts from 0 to 60 degrees")
+        if int(self.homotopy) < 1:
+            raise InputError(f"homotopy is {self.homotopy} steps; give at least 1")
+        if not 0.0 <= self.folded_fold_min < 90.0 or not 0.0 < self.fold_max <= 180.0:
+            raise InputError("folded_fold_min and fold_max are angles; give 0-90 and 0-180 degrees")
         if not 0.0 <= self.convexity < 1.0:
             raise InputError(f"convexity is {self.convexity}; give a sine from 0 to 1")
         if int(self.coarsest) < 3:

@@ -59,8 +59,7 @@ from compas_curvefold.io.rhino.convert import surface_to_rhino
 from compas_curvefold.kangaroo.develop import develop
 from compas_curvefold.kangaroo.unfold import unfold
 from compas_curvefold.mesh.layout import central_face
-from compas_curvefold.mesh.layout import counter_clockwise
-from compas_curvefold.mesh.layout import lay_out_faces
+from compas_curvefold.mesh.layout import isometric_layout
 from compas_curvefold.mesh.strip import StripMesh
 from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.mesh.strip import strip_topology
@@ -363,7 +362,7 @@ def unfold_strips(folded, mode=None, settings=None):
         ``"kangaroo"`` runs the Kangaroo-mirror unfolding (``unfold.unfold``);
         another mode of ``pipeline.MODES`` takes the fold's own
         ``flat_layout``, or without one lays the faces out one by one
-        (``unfold.lay_out_faces``, no relaxation).  Default: the fold's mode.
+        (``mesh.layout.isometric_layout``, no relaxation).  Default: the fold's mode.
     settings : UnfoldSettings, optional
 
     Returns
@@ -386,7 +385,7 @@ def unfold_strips(folded, mode=None, settings=None):
     elif attributes.get("flat_layout") is not None:
         flat = np.asarray(attributes["flat_layout"], dtype=float)
     else:
-        flat = counter_clockwise(lay_out_faces(strip.vertices, strip.faces, central_face(strip)), strip.faces)
+        flat = isometric_layout(strip.vertices, strip.faces, central_face(strip))
     attributes.update(unfold=stage, unfold_history=history, unfold_mode=mode)
     return strip_to_compas(strip.with_vertices(np.column_stack([flat[:, :2], np.zeros(len(flat))])), **attributes)
 

@@ -10,6 +10,7 @@ flat pattern is this layout.
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order
+from scipy.sparse.linalg import splu
 
 from compas_curvefold.mesh.topology import edges_from_faces
 from compas_curvefold.mesh.topology import face_areas_signed
@@ -171,3 +172,74 @@ def layout_face(mesh, x):
     seam = (np.arange(columns)[:, None] + columns // 2 + np.arange(-1, 3)[None, :]) % columns
     turn = int(np.argmax(shortest[seam].min(axis=1)))
     return face - face % columns + turn
+
+
+def refine_layout(points, faces, flat, iterations=2):
+    """A flat layout brought to the folded lengths of every edge and face diagonal by Gauss-Newton steps.
+
+    The face-by-face layout places every vertex once, so the folded mesh's
+    round-off (its last 1e-14 of angle defect) piles up along the spanning
+    tree onto the faces off it.  Least squares on all the lengths at once,
+    ``sum (|q_b - q_a| - l_ab)^2`` over the edges and diagonals of every
+    face, spreads it instead: on an exactly developable mesh the residuals
+    fall to round-off in a step or two.  The first layout vertex stays put
+    (two coordinates) and so does the coordinate across the longest edge from
+    it (the rotation), so the steps are well defined.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Folded positions, model units.
+    faces : (f, k) int
+    flat : (n, 2) float
+        The layout to refine (:func:`lay_out_faces`), model units.
+    iterations : int
+        Gauss-Newton steps (each one sparse factorisation).
+
+    Returns
+    -------
+    (n, 2) float
+        The refined layout; the input where a step does not lower the residual.
+    """
+    points, faces = np.asarray(points, dtype=float), np.asarray(faces)
+    flat = np.asarray(flat, dtype=float)[:, :2].copy()
+    k = faces.shape[1]
+    pairs = np.concatenate([np.stack([faces[:, i], faces[:, j]], axis=1) for i in range(k) for j in range(i + 1, k)])
+    pairs = np.unique(np.sort(pairs, axis=1), axis=0)
+    a, b = pairs[:, 0], pairs[:, 1]
+    rest = np.linalg.norm(points[b] - points[a], axis=1)
+    anchor = int(faces[0, 0])
+    touching = np.flatnonzero((a == anchor) | (b == anchor))
+    other = np.where(a[touching] == anchor, b[touching], a[touching])
+    along = flat[other] - flat[anchor]
+    turn = int(other[np.argmax(np.abs(along[:, 0]) + np.abs(along[:, 1]))])
+    fixed_axis = 1 if abs(flat[turn, 0] - flat[anchor, 0]) >= abs(flat[turn, 1] - flat[anchor, 1]) else 0
+    keep = np.ones(2 * len(flat), dtype=bool)
+    keep[[2 * anchor, 2 * anchor + 1, 2 * turn + fixed_axis]] = False
+    columns = np.cumsum(keep) - 1
+
+    def residuals(q):
+        return np.linalg.norm(q[b] - q[a], axis=1) - rest
+
+    for _ in range(int(iterations)):
+        r = residuals(flat)
+        d = flat[b] - flat[a]
+        u = d / np.linalg.norm(d, axis=1)[:, None]
+        rows = np.repeat(np.arange(len(pairs)), 4)
+        cols = np.stack([2 * a, 2 * a + 1, 2 * b, 2 * b + 1], axis=1).ravel()
+        vals = np.concatenate([-u, u], axis=1).ravel()
+        use = keep[cols]
+        J = sp.csc_matrix((vals[use], (rows[use], columns[cols[use]])), shape=(len(pairs), int(keep.sum())))
+        step = splu((J.T @ J).tocsc()).solve(-(J.T @ r))
+        trial = flat.ravel().copy()
+        trial[keep] += step
+        trial = trial.reshape(-1, 2)
+        if not np.abs(residuals(trial)).max() < np.abs(r).max():
+            break
+        flat = trial
+    return flat
+
+
+def isometric_layout(points, faces, start=0):
+    """The flat pattern of a developable mesh: :func:`lay_out_faces`, :func:`refine_layout`, faces counter-clockwise."""
+    return counter_clockwise(refine_layout(points, faces, lay_out_faces(points, faces, start)), faces)

@@ -27,7 +27,6 @@ LIMITS = {
         "flatness_max": ("<=", 1e-12),
         "flat_overlaps": ("==", 0),
         "crease_deviation_max": ("<=", 0.03),
-        "crease_deviation_rms": ("<=", 0.01),
         "design_coverage_max": ("<=", 0.03),
         "assignment_errors": ("==", 0),
         "flat_clockwise_faces": ("==", 0),

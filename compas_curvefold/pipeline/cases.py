@@ -1,8 +1,9 @@
 """Built-in cases: target surfaces with crease patterns, shipped as .3dm files in ``data/``.
 
 The reference case of the paper's §4 is a hyperbolic paraboloid with a
-curved-crease pattern: :data:`REFERENCE`, the straight-edged hypar with six
-concentric arcs.  Each case is a target surface (``surfaces``) and a 2D
+curved-crease pattern: :data:`REFERENCE`, the straight-edged hypar
+z = 0.3 a b (its rise 60 % of its span) with sixteen concentric arcs, folded
+exactly and followed three times closer than a flat sheet would.  Each case is a target surface (``surfaces``) and a 2D
 pattern (``pattern``) flowed onto it; :func:`write_case_3dm` stores it as a
 Rhino file (surface on layer ``surface``, creases as degree-3 NURBS on layer
 ``creases``), and :func:`built_in_case` reads the shipped file back through
@@ -120,10 +121,16 @@ CASES = {
         "cylinder_waves.3dm",
     ),
     "hypar-strong-arcs": Case(
-        "strong hyperbolic paraboloid z = 0.3 a b (rise 60 % of the span), 6 concentric arcs (40 degree sweep)",
+        "strong hyperbolic paraboloid z = 0.3 a b (rise 60 % of the span), 16 concentric arcs (the reference case)",
+        lambda: strong_hypar(),
+        lambda: patterns.concentric_arcs(count=16, sweep=40.0),
+        "hypar_strong_arcs.3dm",
+    ),
+    "hypar-strong-6-arcs": Case(
+        "strong hyperbolic paraboloid z = 0.3 a b, 6 concentric arcs (too few to follow it closely)",
         lambda: strong_hypar(),
         lambda: patterns.concentric_arcs(count=6, sweep=40.0),
-        "hypar_strong_arcs.3dm",
+        "hypar_strong_6_arcs.3dm",
     ),
     "hypar-pleat-rings": Case(
         "strong hyperbolic paraboloid z = 0.3 a b, circular pleat: 6 rings around a hole",
@@ -145,14 +152,15 @@ CASES = {
         curves=lambda: reflected_pleat_curves(),
     ),
 }
-"""The built-in cases by name.  The last four are strongly curved: their design curves lie off their
-joint best-fit plane by 9.4 % (hypar-strong-arcs), 10.0 %, 10.3 % and 13.7 % of their diagonal."""
+"""The built-in cases by name.  The last five are strongly curved (:data:`STRONGLY_CURVED`): their design
+curves lie off their joint best-fit plane by 9.8 % (hypar-strong-arcs), 9.4 %, 10.0 %, 10.3 % and 13.7 %
+of their diagonal."""
 
 
-STRONGLY_CURVED = ("hypar-strong-arcs", "hypar-pleat-rings", "freeform-arcs", "reflected-pleat")
+STRONGLY_CURVED = ("hypar-strong-arcs", "hypar-strong-6-arcs", "hypar-pleat-rings", "freeform-arcs", "reflected-pleat")
 """The cases whose design lies off its best-fit plane by at least 8 % of its diagonal."""
 
-REFERENCE = "hypar-arcs"
+REFERENCE = "hypar-strong-arcs"
 """The reference case: default of ``curvefold demo`` and :func:`built_in_case`."""
 
 
