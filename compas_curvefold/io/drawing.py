@@ -32,7 +32,7 @@ class CreaseRun:
     curve : int
         Index of the design curve (``FoldResult.edge_curve``).
     assignment : str
-        ``"M"`` or ``"V"``.
+        ``"M"``, ``"V"`` or ``"F"`` (a crease that stays flat).
     vertices : (k + 1,) int
         Vertex indices along the run, in order (first repeated last when ``closed``).
     edges : (k,) int
@@ -255,6 +255,13 @@ def fold_angle_summary(result, edges):
     """
     angles = np.asarray(result.fold_angle, dtype=float)[edges]
     return {"mean": float(angles.mean()), "min": float(angles.min()), "max": float(angles.max())}
+
+
+def scale_text(scale):
+    """A model scale as drawings write it: ``1:20`` for 0.05, ``1:1`` for 1, ``2:1`` for 2."""
+    if scale >= 1:
+        return f"{scale:g}:1"
+    return f"1:{1 / scale:g}"
 
 
 def flat_extent(points):

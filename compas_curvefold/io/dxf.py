@@ -9,7 +9,7 @@ layer                   linetype    contents
 ``CUT``                 Continuous  boundary: closed outer loop (+ hole loop)
 ``SCORE_MOUNTAIN``      DASHDOT     mountain creases, one polyline per run
 ``SCORE_VALLEY``        DASHED      valley creases, one polyline per run
-``RULINGS``             Continuous  straight rulings; off and not plotted
+``RULINGS``             Continuous  straight rulings, flat creases; off, not plotted
 ``NOTES``               Continuous  legend; not plotted
 ======================  ==========  ============================================
 
@@ -28,6 +28,7 @@ from compas_curvefold.io.drawing import crease_runs
 from compas_curvefold.io.drawing import flat_extent
 from compas_curvefold.io.drawing import mm_per_unit
 from compas_curvefold.io.drawing import ruling_edges
+from compas_curvefold.io.drawing import scale_text
 
 LINETYPE_SCALE = 4.0
 
@@ -47,7 +48,8 @@ NOT_CUT = ("RULINGS", "NOTES", "FRAME")
 OFF = ("RULINGS",)
 
 
-SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY"}
+SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY", "F": "RULINGS"}
+"""Layer of a crease run by assignment: a crease that stays flat (``F``) is not scored."""
 
 
 LEGEND = (
@@ -55,7 +57,7 @@ LEGEND = (
     "SCORE_MOUNTAIN (dash-dot): mountain folds as seen on this face; score on this face.",
     "SCORE_VALLEY (dashed): valley folds as seen on this face; score on the back face "
     "(flip the sheet left to right and mirror this layer).",
-    "RULINGS: straight ruling lines, for reference only; layer off, do not cut or score.",
+    "RULINGS: straight ruling lines and creases that stay flat, for reference only; layer off, do not cut or score.",
     "Units: millimetres. Scale {scale}. 1 model unit ({units}) = {mm:g} mm on the sheet.",
 )
 
@@ -95,7 +97,7 @@ def write_dxf(path, result, scale=1.0, units_to_mm=None):
         msp.add_line(*points[result.edges[edge]], dxfattribs={"layer": "RULINGS"})
         counts["RULINGS"] += 1
     holes = ", hole" if len(loops) > 1 else ""
-    notes = [line.format(holes=holes, scale=_ratio(scale), units=result.units, mm=k) for line in LEGEND]
+    notes = [line.format(holes=holes, scale=scale_text(scale), units=result.units, mm=k) for line in LEGEND]
     low, size = flat_extent(points)
     add_notes(msp, notes, low, max(size[0], 150.0), "NOTES")
     counts["NOTES"] += 1
@@ -131,10 +133,3 @@ def add_notes(msp, lines, corner, width, layer, height=3.5):
     text = msp.add_mtext("\\P".join(lines), dxfattribs=attributes)
     text.set_location((corner[0], corner[1] - 2 * height), attachment_point=1)
     return text
-
-
-def _ratio(scale):
-    """``1:20`` for 0.05, ``1:1`` for 1, ``2:1`` for 2."""
-    if scale >= 1:
-        return f"{scale:g}:1"
-    return f"1:{1 / scale:g}"

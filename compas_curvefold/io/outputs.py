@@ -69,6 +69,12 @@ def _write_svg(path, result):
     write_svg(path, result, scale=result.report.get("scale", 1.0))
 
 
+def _write_origami_simulator_svg(path, result):
+    from compas_curvefold.io.svg import write_origami_simulator_svg
+
+    write_origami_simulator_svg(path, result, scale=result.report.get("scale", 1.0))
+
+
 def _write_dxf(path, result):
     from compas_curvefold.io.dxf import write_dxf
 
@@ -96,6 +102,7 @@ def default_writers():
         "report.json": write_report_json,
         "result.3dm": _write_result_3dm,
         "pattern.svg": _write_svg,
+        "pattern.origami-simulator.svg": _write_origami_simulator_svg,
         "pattern.dxf": _write_dxf,
         "preview.png": _write_preview,
         "report.html": _write_html,

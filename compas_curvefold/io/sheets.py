@@ -46,6 +46,7 @@ from compas_curvefold.io.dxf import add_notes
 from compas_curvefold.io.dxf import new_document
 from compas_curvefold.io.svg import add_poly
 from compas_curvefold.io.svg import save_svg
+from compas_curvefold.io.svg import stroke_attributes
 from compas_curvefold.io.svg import svg_document
 
 MARGIN_MM = 5.0
@@ -69,10 +70,10 @@ SHEET_LAYERS = {
 
 SVG_STYLE = {
     "frame": {"stroke": "#999999", "stroke-width": "0.2"},
-    "rulings": {"stroke": "#c8c8c8", "stroke-width": "0.15"},
-    "valley": {"stroke": "#0044d4", "stroke-width": "0.3", "stroke-dasharray": "3 1.5"},
-    "mountain": {"stroke": "#d40000", "stroke-width": "0.3", "stroke-dasharray": "4 1 0.5 1"},
-    "cut": {"stroke": "#000000", "stroke-width": "0.3"},
+    "rulings": stroke_attributes("ruling", 0.3),
+    "valley": stroke_attributes("V", 0.3),
+    "mountain": stroke_attributes("M", 0.3),
+    "cut": stroke_attributes("B", 0.3),
 }
 
 
@@ -122,7 +123,8 @@ class SheetPiece:
         Score polylines, one per crease run inside the piece.
     tab_folds : list of (2, 2) float
         Base line of every glue tab (scored with the mountains).
-    rulings : list of (2, 2) float
+    rulings : list of (k, 2) float
+        Rulings, and crease runs that stay flat (``F``): drawn, never scored.
     labels : list of (str, (2,) float, float)
         Text, position and text angle in degrees.
     label_height_mm : float
@@ -252,7 +254,7 @@ def write_sheets_svg(directory, pieces):
     Cut lines are solid black, mountain scores and tab folds red dash-dot,
     valley scores blue dashed, rulings pale grey, labels black text; a legend
     line sits in the bottom margin.  (These are print and plot sheets, not
-    Origami Simulator files: see ``pattern.svg`` for that.)
+    Origami Simulator files: see ``pattern.origami-simulator.svg`` for that.)
 
     Returns
     -------
@@ -512,10 +514,10 @@ def _piece(number, span, cut_keys, names, result, points, sides, columns, tabs):
     )
     piece.cut = [_with_tabs(points, loop, own) for loop in boundary_loops(result, used == 1)]
     inside = used == 2
-    for run in crease_runs(result, edge_mask=inside):
-        (piece.mountain if run.assignment == "M" else piece.valley).append(points[run.vertices])
     rulings = np.flatnonzero(inside & (np.asarray(result.edge_kind) == "ruling"))
     piece.rulings = [points[result.edges[edge]] for edge in rulings]
+    for run in crease_runs(result, edge_mask=inside):
+        {"M": piece.mountain, "V": piece.valley, "F": piece.rulings}[run.assignment].append(points[run.vertices])
     piece.tab_folds = [tab.polygon[[0, 3]] for tab in own.values()]
     for key, first in ((right, True), (left, False)):
         if key is not None:

@@ -44,9 +44,12 @@ from compas_curvefold.io.sheets import sheets_summary
 from compas_curvefold.io.sheets import split_into_sheets
 from compas_curvefold.io.sheets import write_sheets_dxf
 from compas_curvefold.io.sheets import write_sheets_svg
+from compas_curvefold.io.svg import LINE_STYLES
 from compas_curvefold.io.svg import MARGIN_MM
 from compas_curvefold.io.svg import USER_UNITS_PER_MM
+from compas_curvefold.io.svg import write_origami_simulator_svg
 from compas_curvefold.io.svg import write_svg
+from compas_curvefold.pipeline.fold import FoldResult
 
 SVG = "{http://www.w3.org/2000/svg}"
 NPM_RHINO3DM = "8.35.0"
@@ -95,9 +98,9 @@ def runs_along(result, edges):
 # --------------------------------------------------------------------------- SVG
 
 
-def test_svg_has_true_physical_size_at_scale(strip, tmp_path):
+def test_origami_simulator_svg_has_true_physical_size_at_scale(strip, tmp_path):
     path = tmp_path / "pattern.svg"
-    write_svg(path, strip, scale=1 / 20)
+    write_origami_simulator_svg(path, strip, scale=1 / 20)
     root = ET.parse(path).getroot()
     width, height = (float(root.get(name).removesuffix("mm")) for name in ("width", "height"))
     assert root.get("width").endswith("mm") and root.get("height").endswith("mm")
@@ -109,10 +112,10 @@ def test_svg_has_true_physical_size_at_scale(strip, tmp_path):
     assert np.ptp(outline, axis=0) / USER_UNITS_PER_MM == pytest.approx(extent, abs=1e-3)
 
 
-def test_svg_vertices_stay_apart_under_origami_simulator_merge_tolerance(tmp_path):
+def test_origami_simulator_svg_vertices_stay_apart_under_origami_simulator_merge_tolerance(tmp_path):
     fine = cylinder_fold(divisions=96)
     path = tmp_path / "pattern.svg"
-    write_svg(path, fine, scale=1 / 50)
+    write_origami_simulator_svg(path, fine, scale=1 / 50)
     root = ET.parse(path).getroot()
     ends = np.array(
         [[float(line.get(k)) for k in ("x1", "y1")] for line in root.iter(f"{SVG}line")]
@@ -137,9 +140,9 @@ def test_svg_units_come_from_the_result_or_the_caller(strip, tmp_path):
         write_svg(tmp_path / "d.svg", strip, scale=0)
 
 
-def test_svg_colours_and_opacity_follow_origami_simulator(mixed, tmp_path):
+def test_origami_simulator_svg_colours_and_opacity(mixed, tmp_path):
     path = tmp_path / "pattern.svg"
-    write_svg(path, mixed, scale=0.1)
+    write_origami_simulator_svg(path, mixed, scale=0.1)
     root = ET.parse(path).getroot()
     expected = {"M": "#ff0000", "V": "#0000ff"}
     lines = root.findall(f".//{SVG}line")
@@ -155,9 +158,9 @@ def test_svg_colours_and_opacity_follow_origami_simulator(mixed, tmp_path):
     assert strokes == {"#000000", "#ff0000", "#0000ff", "#ffff00"}
 
 
-def test_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
+def test_origami_simulator_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
     path = tmp_path / "pattern.svg"
-    write_svg(path, mixed, scale=0.1)
+    write_origami_simulator_svg(path, mixed, scale=0.1)
     root = ET.parse(path).getroot()
     groups = root.findall(f".//{SVG}g[@class='crease']")
     curves = crease_curves(mixed)
@@ -177,10 +180,10 @@ def test_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
     assert len(root.find(f".//{SVG}g[@id='crease-2']").findall(f"{SVG}g")) == 2
 
 
-def test_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
+def test_origami_simulator_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
     for result, loops in ((strip, 1), (ring, 2)):
         path = tmp_path / "pattern.svg"
-        write_svg(path, result, scale=0.5)
+        write_origami_simulator_svg(path, result, scale=0.5)
         paths, attributes = svgpathtools.svg2paths(str(path))
         stroke = [a.get("stroke") for a in attributes]
         assert stroke.count("#000000") == loops
@@ -192,18 +195,93 @@ def test_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
         assert sum(len(p) for p in boundary) == np.count_nonzero(result.edge_kind == "boundary")
 
 
-def test_svg_renders_with_cairosvg_in_its_colours_and_size(strip, tmp_path):
+def _render(path, dpi=96):
+    """An SVG file rendered by cairosvg on white, as (h, w, 3) floats in [0, 1]."""
+    png = cairosvg.svg2png(url=str(path), dpi=dpi, background_color="white")
+    return matplotlib.image.imread(io.BytesIO(png), format="png")[..., :3]
+
+
+def _near(image, colour, tolerance=0.12):
+    """Pixels within ``tolerance`` of an ``#rrggbb`` colour, (h, w) bool."""
+    rgb = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)]) / 255
+    return np.all(np.abs(image - rgb) < tolerance, axis=-1)
+
+
+def test_svg_for_people_renders_opaque_styles_at_true_size(mixed, tmp_path):
     path = tmp_path / "pattern.svg"
-    info = write_svg(path, strip, scale=0.1)
-    png = cairosvg.svg2png(url=str(path), dpi=96, background_color="white")
-    image = matplotlib.image.imread(io.BytesIO(png), format="png")[..., :3]
-    assert image.shape[1] == pytest.approx(info["width_mm"] / 25.4 * 96, abs=1)
-    assert image.shape[0] == pytest.approx(info["height_mm"] / 25.4 * 96, abs=1)
+    info = write_svg(path, mixed, scale=0.1)
+    image = _render(path, dpi=254)
+    assert image.shape[1] == pytest.approx(info["width_mm"] * 10, abs=1)
+    assert image.shape[0] == pytest.approx(info["height_mm"] * 10, abs=1)
+    pattern = image[: int((info["pattern_mm"][1] + 2 * MARGIN_MM) * 10)]
+    for kind, least in (("M", 500), ("V", 2000), ("B", 3000), ("ruling", 2000)):
+        assert _near(pattern, LINE_STYLES[kind]["stroke"]).sum() > least, kind
+    root = ET.parse(path).getroot()
+    runs = root.findall(f".//{SVG}g[@class='crease']/*")
+    dashes = {run.get("data-assignment"): run.get("stroke-dasharray").split() for run in runs}
+    assert len(dashes["M"]) == 4 and len(dashes["V"]) == 2, "mountain dash-dot, valley dashed"
+    assert all(element.get("opacity") is None for element in root.iter()), "every line is opaque"
+    crease_mm = sum(svgpathtools.parse_path("M" + run.get("points")).length() for run in runs)
+    creases = mixed.edges[mixed.edge_kind == "crease"]
+    expected = np.linalg.norm(np.diff(mixed.flat[creases], axis=1), axis=-1).sum() * 100
+    assert crease_mm == pytest.approx(expected, rel=1e-6), "one user unit is one millimetre"
+
+
+def test_svg_for_people_has_labels_legend_and_scale_bar(mixed, tmp_path):
+    path = tmp_path / "pattern.svg"
+    info = write_svg(path, mixed, scale=0.1)
+    root = ET.parse(path).getroot()
+    labels = [t.text for t in root.find(f".//{SVG}g[@id='labels']").iter(f"{SVG}text")]
+    interior = sorted(set(mixed.edge_curve[mixed.edge_kind == "crease"]))
+    assert labels == info["labels"] == [f"crease {c}" for c in interior]
+    legend = " ".join(t.text for t in root.find(f".//{SVG}g[@id='legend']").iter(f"{SVG}text"))
+    for word in ("mountain", "valley", "cut", "ruling", "1:10", "100 mm"):
+        assert word in legend
+    bar = root.find(f".//{SVG}g[@id='scale-bar']/{SVG}line")
+    length = float(bar.get("x2")) - float(bar.get("x1"))
+    assert length == info["scale_bar_mm"] == 50
+    text = root.find(f".//{SVG}g[@id='scale-bar']/{SVG}text").text
+    assert text == "50 mm"
+    image = _render(path, dpi=254)
+    row = int(round(float(bar.get("y1")) * 10))
+    dark = np.concatenate([[0], _near(image[row - 1 : row + 2], "#000000", 0.3).any(axis=0), [0]]).astype(int)
+    starts, stops = np.flatnonzero(np.diff(dark) == 1), np.flatnonzero(np.diff(dark) == -1)
+    assert np.max(stops - starts) / 10 == pytest.approx(50, abs=0.5), "the bar is 50 mm on paper"
+
+
+def test_origami_simulator_svg_renders_crease_pixels_at_their_opacity(strip, tmp_path):
+    path = tmp_path / "pattern.origami-simulator.svg"
+    info = write_origami_simulator_svg(path, strip, scale=0.1)
+    image = _render(path, dpi=192)
+    assert image.shape[1] == pytest.approx(info["width_mm"] / 25.4 * 192, abs=1)
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    reddish = (r > g + 0.2) & (np.abs(g - b) < 0.1)
-    bluish = (b > r + 0.2) & (np.abs(r - g) < 0.1)
-    dark = (r < 0.3) & (g < 0.3) & (b < 0.3)
-    assert reddish.sum() > 50 and bluish.sum() > 50 and dark.sum() > 50
+    creases = strip.edge_kind == "crease"
+    for assignment, (hue, others) in {"V": (b, (r, g)), "M": (r, (g, b))}.items():
+        opacity = np.abs(strip.fold_angle[creases & (strip.assignment == assignment)]).max() / 180
+        tinted = (hue > 0.95) & (np.abs(others[0] - others[1]) < 0.05) & (others[0] < 0.97)
+        assert tinted.sum() > 100, assignment
+        darkest = np.percentile(1 - others[0][tinted], 90)
+        assert darkest == pytest.approx(opacity, abs=0.08), "the tint is |fold| / 180"
+    assert (_near(image, "#000000", 0.2)).sum() > 200
+
+
+def test_flat_creases_are_drawn_apart_from_folds(strip, tmp_path):
+    copies = {"fold_angle": strip.fold_angle.copy(), "assignment": strip.assignment.copy()}
+    flat = FoldResult(**{**strip.__dict__, **copies})
+    members = np.flatnonzero((flat.edge_curve == 2) & (flat.edge_kind == "crease"))
+    flat.fold_angle[members] = 0.0
+    flat.assignment[members] = "F"
+    info = write_svg(tmp_path / "pattern.svg", flat)
+    people = ET.parse(tmp_path / "pattern.svg").getroot()
+    run = people.find(f".//{SVG}g[@id='crease-2']/*")
+    assert run.get("data-assignment") == "F" and run.get("stroke") == LINE_STYLES["F"]["stroke"]
+    assert "crease 2" in info["labels"]
+    assert "left flat" in " ".join(t.text for t in people.iter(f"{SVG}text"))
+    write_origami_simulator_svg(tmp_path / "os.svg", flat)
+    lines = ET.parse(tmp_path / "os.svg").getroot().findall(f".//{SVG}g[@id='crease-2']//{SVG}line")
+    assert {line.get("stroke") for line in lines} == {"#ffff00"} and len(lines) == len(members)
+    counts = write_dxf(tmp_path / "pattern.dxf", flat)
+    assert counts["SCORE_MOUNTAIN"] + counts["SCORE_VALLEY"] == len(crease_curves(strip)) - 1
 
 
 # --------------------------------------------------------------------------- DXF
