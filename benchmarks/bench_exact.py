@@ -18,7 +18,7 @@ Run ``python benchmarks/bench_exact.py`` (``--help`` for sizes).  It prints
   closeness residuals) and ShapeOp (``compas_shapeop``: planarity and
   closeness only; skipped when it does not import), with ratios against the
   baseline measured in the same run;
-* the exact pipeline on the built-in cases (``pipeline.fold(..., mode="exact")``):
+* the exact pipeline on the built-in cases (``fold(..., mode="exact")``):
   developability, drift, overlaps, crease deviation, iterations, seconds and
   the limits of ``metrics.check_limits(report, "exact")`` it misses;
 
@@ -50,6 +50,7 @@ from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.metrics.measures import angle_defects
 from compas_curvefold.metrics.measures import face_planarity
 from compas_curvefold.pipeline import cases
+from compas_curvefold.pipeline.fold import fold
 
 THRESHOLDS = (1e-4, 1e-8, 1e-10)
 
@@ -228,7 +229,7 @@ def case_table():
     print("\n| " + " | ".join(header + ("seconds", "limits")) + " |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for name, divisions in CASE_TABLE:
-        report = pipeline.fold(cases.case_model(name), divisions=divisions, mode="exact").report
+        report = fold(cases.case_model(name), divisions=divisions, mode="exact").report
         missed = [failure.split()[0] for failure in metrics.check_limits(report, "exact")]
         print(
             f"| {name} | {divisions} | {report['planarity_max']:.1e} | {report['angle_defect_max']:.1e} "

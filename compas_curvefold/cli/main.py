@@ -14,11 +14,26 @@ from compas_curvefold.cli.run import _printer
 from compas_curvefold.cli.run import _run
 from compas_curvefold.cli.validate import _validate
 from compas_curvefold.errors import InputError
-from compas_curvefold.pipeline.cases import REFERENCE
+from compas_curvefold.pipeline.defaults import DEFAULT_MODE
+from compas_curvefold.pipeline.defaults import MODES
+from compas_curvefold.pipeline.defaults import REFERENCE
+
+
+class _Formatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Help that shows every option's default, except the ones that mean "not given"."""
+
+    def _get_help_string(self, action):
+        if action.default in (None, False) or "%(default)" in (action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors as one ``error:`` line with exit code 2."""
+    """argparse that reports usage errors as one ``error:`` line with exit code 2, and shows defaults in help."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", _Formatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message):
         raise InputError(f"{message}; see 'curvefold {self.prog.split()[-1]} --help'")
@@ -75,31 +90,39 @@ def _build_parser():
     def solve_options(p):
         p.add_argument("--out", default=None, help="output folder (default: ./curvefold-<name>)")
         p.add_argument(
-            "--mode", default="exact", help="exact (exactly developable, default) or kangaroo (the paper's goals)"
+            "--mode",
+            choices=MODES,
+            default=DEFAULT_MODE,
+            help="exact: exactly developable, the creases may move; kangaroo: the paper's goals",
         )
         p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
         p.add_argument(
-            "--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations (kangaroo mode)"
+            "--iterations",
+            type=_whole_number(1, 2000),
+            default=None,
+            help="generation iterations, kangaroo mode (default: 2000)",
         )
-        p.add_argument("--scale", type=_scale, default=1.0, help="model scale of the drawings, e.g. 1:20 (default 1:1)")
+        p.add_argument("--scale", type=_scale, default="1:1", help="model scale of the drawings, e.g. 1:20")
         p.add_argument(
             "--sheet", type=_sheet, default=None, help="split the pattern onto sheets of WxH mm, e.g. 600x400"
         )
         p.add_argument("--quiet", action="store_true", help="print only the final table")
 
     demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
-    demo.add_argument("--case", default=REFERENCE, help="built-in case (see 'curvefold cases')")
+    demo.add_argument("--case", default=REFERENCE, help="built-in case; 'curvefold cases' lists them")
     solve_options(demo)
     run = commands.add_parser("run", help="a target surface and crease curves from a .3dm file")
     run.add_argument("input", help="the .3dm file")
-    run.add_argument("--surface-layer", default="surface")
-    run.add_argument("--crease-layer", default="creases")
+    run.add_argument(
+        "--surface-layer", default="surface", help="layer of the target surface (else the only surface in the file)"
+    )
+    run.add_argument("--crease-layer", default="creases", help="layer of the crease curves (else every curve)")
     solve_options(run)
     validate = commands.add_parser("validate", help="re-measure a result from its pattern.fold")
-    validate.add_argument("fold", help="path to pattern.fold")
+    validate.add_argument("fold", help="an output folder, or the pattern.fold in it")
     serve = commands.add_parser("serve", help="Hops server for Grasshopper / Rhino.Compute")
-    serve.add_argument("--host", default="127.0.0.1")
-    serve.add_argument("--port", type=int, default=5000)
+    serve.add_argument("--host", default="127.0.0.1", help="address to listen on")
+    serve.add_argument("--port", type=int, default=5000, help="port to listen on")
     commands.add_parser("cases", help="list the built-in cases")
     return parser
 

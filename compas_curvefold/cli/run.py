@@ -56,6 +56,49 @@ def print_table(report, out=None):
         print(f"  {label:<{width}}  {text}", file=out)
 
 
+def curve_count(count):
+    """How a model's curves are used: ``6 curves: 2 sheet edges, 4 folds`` (the first and last bound the sheet)."""
+    folds = max(count - 2, 0)
+    return f"{count} curves: {min(count, 2)} sheet edges, {folds} fold{'' if folds == 1 else 's'}"
+
+
+def solve_notes(report):
+    """Sentences on how a solve ended: early stops and non-convergence, from a report's figures.
+
+    Parameters
+    ----------
+    report : dict
+        ``report.json`` figures: ``mode``, ``converged``, ``iterations`` and, in
+        Kangaroo mode, ``develop_iterations``, ``develop_kept_iteration``,
+        ``unfold_iterations`` and the ``settings`` used.
+
+    Returns
+    -------
+    list of str
+        Empty when every stage ran as planned and converged.
+    """
+    notes = []
+    settings = report.get("settings", {})
+    if report.get("mode") == "kangaroo":
+        planned = settings.get("develop", {}).get("iterations")
+        ran = report.get("develop_iterations")
+        if planned is not None and ran is not None and ran < planned:
+            kept = report.get("develop_kept_iteration")
+            state = f"; kept the state of iteration {kept}" if kept is not None else ""
+            notes.append(
+                f"develop stopped early, after {ran} of {planned} iterations: the mesh began to degenerate{state}"
+            )
+        if not report.get("converged", True):
+            limit = settings.get("unfold", {}).get("max_iterations")
+            notes.append(
+                f"unfold did not converge: its movement stayed above the threshold for all "
+                f"{report.get('unfold_iterations', limit)} iterations; the flat pattern may be stretched"
+            )
+    elif not report.get("converged", True):
+        notes.append(f"the exact solve did not converge in {report.get('iterations')} iterations; see the limits below")
+    return notes
+
+
 def _solve_and_write(model, args, say):
     from compas_curvefold.io.outputs import check_output_dir
     from compas_curvefold.io.outputs import default_writers
@@ -68,15 +111,18 @@ def _solve_and_write(model, args, say):
     out = args.out or os.path.join(os.getcwd(), f"curvefold-{model.name}")
     check_output_dir(out)
     settings = DevelopSettings() if args.iterations is None else DevelopSettings(iterations=args.iterations)
-    say(f"{len(model.curves)} creases, {args.divisions} divisions, mode {args.mode}")
+    say(f"{curve_count(len(model.curves))}; {args.divisions} divisions, mode {args.mode}")
     clock = time.perf_counter()
     result = fold(model, divisions=args.divisions, mode=args.mode, develop_settings=settings, progress=_progress(say))
+    for line in solve_notes(result.report):
+        say(f"  {line}")
     result.report["scale"] = args.scale
     writers = default_writers()
     if args.sheet is not None:
         writers.update(sheet_writers(result, args.sheet, args.scale))
         say(f"split onto {result.report['sheets']['sheets']} sheet(s) of {args.sheet[0]:g} x {args.sheet[1]:g} mm")
-    written = write_outputs(result, out, writers)
+    say("writing:")
+    written = write_outputs(result, out, writers, progress=lambda name, seconds: say(f"  {name:32s} {seconds:5.2f} s"))
     say(f"done in {time.perf_counter() - clock:.1f} s; wrote {len(written)} files to {out}")
     print_table(result.report)
     print_crease_moves(result.report)

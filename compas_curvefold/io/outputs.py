@@ -3,6 +3,7 @@
 import os
 import shutil
 import tempfile
+import time
 
 from compas_curvefold.errors import InputError
 from compas_curvefold.io.report_json import write_report_json
@@ -17,7 +18,7 @@ def check_output_dir(out_dir):
         raise InputError(f"the folder {parent} does not exist; create it or choose another --out")
 
 
-def write_outputs(result, out_dir, writers=None):
+def write_outputs(result, out_dir, writers=None, progress=None):
     """Write the output folder (DESIGN.md §4) all at once.
 
     Files are written into a temporary folder beside ``out_dir`` and moved in
@@ -30,6 +31,8 @@ def write_outputs(result, out_dir, writers=None):
     out_dir : str
     writers : dict of str -> callable, optional
         File (or folder) name -> ``writer(path, result)``; by default every output.
+    progress : callable, optional
+        ``progress(name, seconds)`` after each writer has finished (seconds of wall time).
 
     Returns
     -------
@@ -42,7 +45,10 @@ def write_outputs(result, out_dir, writers=None):
     staging = tempfile.mkdtemp(prefix=".curvefold-", dir=parent)
     try:
         for name, writer in writers.items():
+            clock = time.perf_counter()
             writer(os.path.join(staging, name), result)
+            if progress is not None:
+                progress(name, time.perf_counter() - clock)
         os.makedirs(out_dir, exist_ok=True)
         written = []
         for name in writers:

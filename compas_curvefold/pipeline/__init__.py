@@ -1,35 +1,42 @@
-"""The whole job: models in, a measured FoldResult out; the built-in cases."""
+"""The whole job: models in, a measured FoldResult out; the built-in cases.
 
-from compas_curvefold.pipeline.cases import CASES
-from compas_curvefold.pipeline.cases import CURVE_POINTS
-from compas_curvefold.pipeline.cases import DATA
-from compas_curvefold.pipeline.cases import REFERENCE
-from compas_curvefold.pipeline.cases import Case
-from compas_curvefold.pipeline.cases import built_in_case
-from compas_curvefold.pipeline.cases import case_model
-from compas_curvefold.pipeline.cases import case_path
-from compas_curvefold.pipeline.fold import MODES
-from compas_curvefold.pipeline.fold import FoldResult
-from compas_curvefold.pipeline.fold import fold
-from compas_curvefold.pipeline.fold import fold_result
-from compas_curvefold.pipeline.model import Model
-from compas_curvefold.pipeline.model import model_from_3dm
-from compas_curvefold.pipeline.model import model_from_pattern
+Names are imported when first used (PEP 562), so importing
+:mod:`compas_curvefold.pipeline.defaults` alone stays free of numpy and scipy.
+"""
 
-__all__ = [
-    "DATA",
-    "CURVE_POINTS",
-    "Case",
-    "CASES",
-    "REFERENCE",
-    "case_model",
-    "case_path",
-    "built_in_case",
-    "FoldResult",
-    "MODES",
-    "fold_result",
-    "fold",
-    "Model",
-    "model_from_pattern",
-    "model_from_3dm",
-]
+import importlib
+
+_PUBLIC = {
+    "DATA": "compas_curvefold.pipeline.cases",
+    "CURVE_POINTS": "compas_curvefold.pipeline.cases",
+    "Case": "compas_curvefold.pipeline.cases",
+    "CASES": "compas_curvefold.pipeline.cases",
+    "case_model": "compas_curvefold.pipeline.cases",
+    "case_path": "compas_curvefold.pipeline.cases",
+    "built_in_case": "compas_curvefold.pipeline.cases",
+    "REFERENCE": "compas_curvefold.pipeline.defaults",
+    "MODES": "compas_curvefold.pipeline.defaults",
+    "DEFAULT_MODE": "compas_curvefold.pipeline.defaults",
+    "FoldResult": "compas_curvefold.pipeline.fold",
+    "fold_result": "compas_curvefold.pipeline.fold",
+    "Model": "compas_curvefold.pipeline.model",
+    "model_from_pattern": "compas_curvefold.pipeline.model",
+    "model_from_3dm": "compas_curvefold.pipeline.model",
+}
+
+__all__ = sorted(_PUBLIC)
+
+
+def __getattr__(name):
+    """Import a public name on first use (PEP 562); submodules import as usual."""
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module 'compas_curvefold.pipeline' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    """The public names with the module's own."""
+    return sorted(set(globals()) | set(_PUBLIC))

@@ -32,6 +32,7 @@ from typing import Callable
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry import pattern as patterns
 from compas_curvefold.geometry import surfaces
+from compas_curvefold.pipeline.defaults import REFERENCE
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 """The folder of the built-in case files, ``compas_curvefold/data`` (in a source tree a link to ``data/``)."""
@@ -112,10 +113,6 @@ CASES = {
         "cylinder_waves.3dm",
     ),
 }
-
-
-REFERENCE = "hypar-arcs"
-"""The reference case: default of ``curvefold demo`` and :func:`built_in_case`."""
 
 
 def case_model(name):

@@ -29,6 +29,8 @@ from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.metrics.harness import measure
 from compas_curvefold.metrics.measures import assign_mountain_valley
 from compas_curvefold.metrics.measures import fold_angles
+from compas_curvefold.pipeline.defaults import DEFAULT_MODE
+from compas_curvefold.pipeline.defaults import MODES
 
 
 @dataclass
@@ -90,12 +92,6 @@ class FoldResult:
         return float(np.linalg.norm(self.folded.max(axis=0) - self.folded.min(axis=0)))
 
 
-MODES = ("kangaroo", "exact")
-"""Solve modes :func:`fold` offers."""
-DEFAULT_MODE = "exact"
-"""The mode of every front end when none is given: the CLI, :func:`fold`, the Grasshopper components, Hops."""
-
-
 def fold_result(mesh, flat, design_curves=(), units="Meters"):
     """A FoldResult from a folded strip mesh and its flat pattern (n, 2).
 
@@ -137,6 +133,7 @@ def _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell)
     figures = dict(
         iterations=developed.iterations + flattened.iterations,
         develop_iterations=developed.iterations,
+        develop_kept_iteration=developed.kept_iteration,
         unfold_iterations=flattened.iterations,
         converged=bool(flattened.converged),
         develop_seconds=developed.seconds,

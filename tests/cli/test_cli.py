@@ -2,18 +2,25 @@
 
 import json
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 import rhino3dm
 
 from compas_curvefold.cli.main import main
+from compas_curvefold.cli.run import curve_count
+from compas_curvefold.cli.run import solve_notes
 from compas_curvefold.geometry.nurbs import interpolate_curve
 from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.io.outputs import default_writers
 from compas_curvefold.io.rhino.write import write_case_3dm
 from compas_curvefold.io.rhino.write import write_model
+from compas_curvefold.kangaroo.develop import DevelopSettings
 from compas_curvefold.pipeline.cases import REFERENCE
 from compas_curvefold.pipeline.cases import case_model
+from compas_curvefold.pipeline.cases import case_path
 
 FAST = ["--divisions", "8", "--iterations", "300", "--quiet"]
 
@@ -28,7 +35,8 @@ def case_file(tmp_path_factory):
 def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), *FAST]) == 0
-    names = {"pattern.fold", "report.json", "result.3dm", "pattern.svg", "pattern.dxf", "preview.png", "report.html"}
+    names = set(default_writers())
+    assert {"pattern.fold", "report.json", "result.3dm", "pattern.svg", "pattern.origami-simulator.svg"} <= names
     assert names <= set(os.listdir(out))
     report = json.loads((out / "report.json").read_text())
     for key in (
@@ -60,6 +68,8 @@ def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys
     report = json.loads((out / "report.json").read_text())
     assert f"{report['planarity_max']:.3e}" in text
     assert code in (0, 1) and (code == 0) == ("all limits met" in text)
+    assert main(["validate", str(out)]) == code, "the output folder stands for its pattern.fold"
+    assert capsys.readouterr().out == text
 
 
 def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
@@ -68,6 +78,11 @@ def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
     out = capsys.readouterr().out
     assert "NurbsSurface on layer 'surface'" in out
     assert "develop" in out and "iterations" in out
+    count = len(case_model("hypar-waves").curves)
+    assert f"{count} curves: 2 sheet edges, {count - 2} folds;" in out
+    written = out.split("writing:")[1].splitlines()[1 : len(default_writers()) + 1]
+    assert [line.split()[0] for line in written] == list(default_writers())
+    assert all(line.split()[-1] == "s" and float(line.split()[-2]) >= 0 for line in written)
     assert main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]) == 0
     out = capsys.readouterr().out
     assert "mode exact" in out and "exact" in out and "levels" in out
@@ -176,7 +191,7 @@ def test_bad_input_gets_one_line_exit_2_and_nothing_written(case, tmp_path, caps
         (["demo", "--divisions", "1"], "at least 2"),
         (["demo", "--iterations", "0"], "at least 1"),
         (["demo", "--divisions", "many"], "whole number"),
-        (["demo", "--mode", "magic"], "unknown mode"),
+        (["demo", "--mode", "magic"], "invalid choice: 'magic' (choose from 'kangaroo', 'exact')"),
         (["demo", "--case", "teapot"], "unknown case"),
         (["validate", "missing.fold"], "missing.fold"),
         (["frobnicate"], "invalid choice"),
@@ -185,8 +200,9 @@ def test_bad_input_gets_one_line_exit_2_and_nothing_written(case, tmp_path, caps
 def test_bad_options_get_one_line_exit_2(argv, words, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(argv) == 2
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
     assert err.startswith("error: ") and err.count("\n") == 1 and words in err
+    assert out == "", "nothing is printed before the error"
     assert os.listdir(tmp_path) == []
 
 
@@ -257,3 +273,60 @@ def test_run_meets_the_exact_limits_on_the_shipped_case_files(name, tmp_path, ca
     assert report["mode"] == "exact" and report["divisions"] == 32 and report["converged"] is True
     assert check_limits(report, "exact") == []
     assert "limit not met" not in capsys.readouterr().out
+
+
+HEAVY = ("numpy", "scipy", "rhino3dm", "matplotlib", "compas", "ezdxf")
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["demo", "--help"], ["run", "--help"], ["validate", "--help"]])
+def test_help_imports_no_heavy_module(argv):
+    command = [sys.executable, "-X", "importtime", "-m", "compas_curvefold.cli.main", *argv]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "usage: curvefold" in done.stdout
+    imported = [line.split("|")[-1].strip() for line in done.stderr.splitlines() if line.startswith("import time:")]
+    assert "compas_curvefold.cli.run" in imported, "the command itself was imported"
+    assert [name for name in imported if name.split(".")[0] in HEAVY] == []
+
+
+def test_help_shows_choices_and_defaults(capsys):
+    with pytest.raises(SystemExit):
+        main(["demo", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--mode {kangaroo,exact}" in text and "(default: exact)" in text
+    assert f"(default: {REFERENCE})" in text and "(default: 32)" in text and "(default: 1:1)" in text
+    assert f"(default: {DevelopSettings().iterations})" in text
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "layer of the target surface" in text and "(default: surface)" in text
+    assert "layer of the crease curves" in text and "(default: creases)" in text
+
+
+def test_cases_prints_each_file_path(capsys):
+    from compas_curvefold.pipeline.cases import CASES
+
+    assert main(["cases"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    paths = [line.strip() for line in lines if line.strip().endswith(".3dm")]
+    assert paths == [case_path(name) for name in CASES] and all(os.path.isfile(p) for p in paths)
+    assert any(line.startswith(REFERENCE) and "(default)" in line for line in lines)
+
+
+def test_curve_count_names_sheet_edges_and_folds():
+    assert curve_count(6) == "6 curves: 2 sheet edges, 4 folds"
+    assert curve_count(3) == "3 curves: 2 sheet edges, 1 fold"
+
+
+def test_solve_notes_say_early_stops_and_non_convergence_in_words():
+    settings = {"develop": {"iterations": 2000}, "unfold": {"max_iterations": 20000}}
+    calm = {"mode": "kangaroo", "converged": True, "develop_iterations": 2000, "settings": settings}
+    assert solve_notes(calm) == []
+    stopped = {**calm, "develop_iterations": 1600, "develop_kept_iteration": 1590}
+    assert solve_notes(stopped) == [
+        "develop stopped early, after 1600 of 2000 iterations: the mesh began to degenerate; "
+        "kept the state of iteration 1590"
+    ]
+    restless = {**calm, "converged": False, "unfold_iterations": 20000}
+    assert "unfold did not converge" in solve_notes(restless)[0] and "20000 iterations" in solve_notes(restless)[0]
+    exact = {"mode": "exact", "converged": False, "iterations": 40}
+    assert solve_notes(exact) == ["the exact solve did not converge in 40 iterations; see the limits below"]

@@ -35,6 +35,7 @@ from compas_curvefold.mesh.strip import strip_topology
 from compas_curvefold.mesh.topology import crease_hinges
 from compas_curvefold.metrics.measures import dihedral_angles
 from compas_curvefold.pipeline import cases
+from compas_curvefold.pipeline.fold import fold
 
 CASES = {
     "cylinder-waves": lambda: (surfaces.cylinder(1.0, 0.8), pattern.parallel_waves(count=4, amplitude=0.02)),
@@ -326,7 +327,7 @@ def test_surface_weight_needs_a_surface():
     ],
 )
 def test_built_in_cases_meet_the_exact_limits_at_the_default_divisions(name, worst):
-    result = pipeline.fold(cases.case_model(name), divisions=32, mode="exact")
+    result = fold(cases.case_model(name), divisions=32, mode="exact")
     report = result.report
     assert report["converged"] is True
     assert metrics.check_limits(report, "exact") == []
@@ -335,7 +336,7 @@ def test_built_in_cases_meet_the_exact_limits_at_the_default_divisions(name, wor
 
 def test_waves_on_the_hypar_cannot_stay_on_their_curves():
     """Their in-sheet curvature changes sign where the hypar bends them out of the sheet: exact mode says so."""
-    result = pipeline.fold(cases.case_model("hypar-waves"), divisions=16, mode="exact")
+    result = fold(cases.case_model("hypar-waves"), divisions=16, mode="exact")
     report = result.report
     assert report["converged"] is True
     failures = metrics.check_limits(report, "exact")
@@ -345,7 +346,7 @@ def test_waves_on_the_hypar_cannot_stay_on_their_curves():
 
 def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
     surface, crease_pattern = CASES["cylinder-waves"]()
-    result = pipeline.fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=24, mode="exact")
+    result = fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=24, mode="exact")
     report = result.report
     assert report["mode"] == "exact" and report["converged"] is True
     assert metrics.check_limits(report, "exact") == []

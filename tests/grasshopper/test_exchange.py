@@ -31,6 +31,7 @@ from compas_curvefold.mesh.strip import strip_topology
 from compas_curvefold.metrics.measures import edge_length_drift
 
 fold_module = importlib.import_module("compas_curvefold.pipeline.fold")
+fold = fold_module.fold
 
 G = rhino3dm
 
@@ -227,7 +228,7 @@ def test_other_modes_lay_the_faces_out_or_keep_the_fold_layout(monkeypatch):
 @pytest.mark.skipif("exact" not in pipeline.MODES, reason="exact mode is not in pipeline.MODES")
 def test_exact_mode_goes_through_the_pipeline():
     model = pipeline.model_from_pattern(HyparSurface(1.0, 0.1), parallel_waves(count=3, amplitude=0.02))
-    expected = pipeline.fold(model, 6, "exact")
+    expected = fold(model, 6, "exact")
     folded = cv.develop_strips(model.curves, 6, "exact", surface=model.surface)
     result = cv.result_from_strips(folded, cv.unfold_strips(folded))
     assert np.array_equal(result.folded, expected.folded) and np.array_equal(result.flat, expected.flat)
