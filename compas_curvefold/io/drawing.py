@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from compas_curvefold.errors import InputError
+from compas_curvefold.metrics.fidelity import distance_to_polylines
+from compas_curvefold.metrics.limits import LIMITS
 
 UNITS_TO_MM = {
     "Meters": 1000.0,
@@ -269,3 +271,72 @@ def flat_extent(points):
     points = np.asarray(points, dtype=float)
     low = points.min(axis=0)
     return low, points.max(axis=0) - low
+
+
+FIDELITY_RAMP = np.array([[26, 152, 80], [254, 224, 139], [215, 48, 39]], dtype=float)
+"""Colours of a fidelity map, RGB 0-255: on target (green), half the tolerance (yellow), at or past it (red)."""
+
+
+def vertex_fidelity(result):
+    """Distance of every folded vertex from the target surface, or from the design curves when there is none.
+
+    Parameters
+    ----------
+    result : FoldResult
+
+    Returns
+    -------
+    distances : (n,) float
+        Model units.
+    against : str
+        ``"target surface"`` or ``"design curves"``.
+    """
+    points = np.asarray(result.folded, dtype=float)
+    if result.surface is not None:
+        nearest = result.surface.points(result.surface.closest_uv(points))
+        return np.linalg.norm(points - nearest, axis=1), "target surface"
+    curves = [np.asarray(c, dtype=float) for c in result.design_curves]
+    if result.closed:
+        curves = [np.vstack([c, c[:1]]) for c in curves]
+    return distance_to_polylines(points, curves), "design curves"
+
+
+def fidelity_tolerance(result):
+    """The distance a fidelity map saturates at, model units: the mode's ``crease_deviation_max`` limit x diagonal."""
+    mode = result.report.get("mode", "exact")
+    return LIMITS.get(mode, LIMITS["exact"])["crease_deviation_max"][1] * result.diagonal
+
+
+def fidelity_colours(distances, tolerance):
+    """RGB colours (n, 3) uint8 of distances on :data:`FIDELITY_RAMP`, 0 -> green, ``tolerance`` and past -> red."""
+    t = np.clip(np.asarray(distances, dtype=float) / tolerance, 0.0, 1.0) * (len(FIDELITY_RAMP) - 1)
+    low = np.minimum(t.astype(int), len(FIDELITY_RAMP) - 2)
+    weight = (t - low)[:, None]
+    return np.rint(FIDELITY_RAMP[low] * (1 - weight) + FIDELITY_RAMP[low + 1] * weight).astype(np.uint8)
+
+
+def flat_placement(result):
+    """The rotation and shift that lay the flat pattern beside the folded model, in the model's orientation.
+
+    The rotation (proper, so the pattern is still seen from +z) best aligns
+    the flat vertices with the folded ones seen from above (2D Kabsch); the
+    shift then puts the pattern one margin (a tenth of the folded diagonal)
+    past the folded model in +x, aligned with its lowest y.
+
+    Returns
+    -------
+    rotation : (2, 2) float
+    offset : (2,) float
+        Model units: a flat point p is drawn at ``rotation @ p + offset``.
+    """
+    flat = np.asarray(result.flat, dtype=float)
+    plan = np.asarray(result.folded, dtype=float)[:, :2]
+    a, b = flat - flat.mean(axis=0), plan - plan.mean(axis=0)
+    u, _, vt = np.linalg.svd(b.T @ a)
+    rotation = u @ np.diag([1.0, np.sign(np.linalg.det(u @ vt))]) @ vt
+    turned = flat @ rotation.T
+    margin = 0.1 * result.diagonal
+    offset = np.array(
+        [plan[:, 0].max() + margin - turned[:, 0].min(), plan[:, 1].min() - turned[:, 1].min()], dtype=float
+    )
+    return rotation, offset

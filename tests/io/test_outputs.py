@@ -57,6 +57,7 @@ DESIGN_LAYERS = [
     "target_surface",
     "design_creases",
     "folded_mesh",
+    "folded_creases",
     "rulings",
     "flat_pattern",
     "flat_mountain",
@@ -350,6 +351,7 @@ def expected_layer_counts(result):
         "target_surface": 1,
         "design_creases": len(result.design_curves),
         "folded_mesh": 1,
+        "folded_creases": len(runs),
         "rulings": int(np.count_nonzero(result.edge_kind == "ruling")),
         "flat_pattern": 1,
         "flat_mountain": runs.count("M"),
@@ -376,7 +378,8 @@ def test_3dm_read_back_with_rhino3dm(strip, result_3dm):
 
 def test_3dm_creases_carry_fold_angles_and_lie_beside_the_model(strip, result_3dm):
     model = rhino3dm.File3dm.Read(str(result_3dm))
-    creases = [o for o in model.Objects if o.Attributes.Name.startswith("crease ")]
+    flat_layers = {layer.Index for layer in model.Layers if layer.Name in ("flat_mountain", "flat_valley")}
+    creases = [o for o in model.Objects if o.Attributes.LayerIndex in flat_layers]
     curves = crease_curves(strip)
     assert sorted(int(o.Attributes.GetUserString("crease_index")) for o in creases) == sorted(curves)
     for obj in creases:
@@ -387,13 +390,88 @@ def test_3dm_creases_carry_fold_angles_and_lie_beside_the_model(strip, result_3d
         assert float(strings["fold_angle_deg_max"]) == pytest.approx(angles.max())
         assert float(strings["fold_angle_deg"]) == pytest.approx(angles.mean())
         assert strings["assignment"] == strip.assignment[edges[0]]
-        offset = np.array(json.loads(strings["flat_offset"]))
+        transform = np.array(json.loads(strings["flat_transform"]))
+        assert transform[:, :2] @ transform[:, :2].T == pytest.approx(np.eye(2)), "a rotation, no stretch"
         ends = strip.flat[strip.edges[edges[[0, -1]]]].reshape(-1, 2)
-        ends = ends[[np.argmin(ends[:, 0]), np.argmax(ends[:, 0])]] + offset
+        ends = ends[[np.argmin(ends[:, 0]), np.argmax(ends[:, 0])]] @ transform[:, :2].T + transform[:, 2]
         start, end = obj.Geometry.PointAtStart, obj.Geometry.PointAtEnd
         got = sorted([[start.X, start.Y, start.Z], [end.X, end.Y, end.Z]])
         assert np.allclose(got, np.column_stack([ends, [0, 0]]), atol=1e-6)
         assert ends[:, 0].min() > strip.folded[:, 0].max()
+
+
+def _objects_on(model, layer):
+    index = next(item.Index for item in model.Layers if item.Name == layer)
+    return [o for o in model.Objects if o.Attributes.LayerIndex == index]
+
+
+def test_3dm_folded_creases_are_3d_runs_coloured_by_assignment(strip, result_3dm):
+    model = rhino3dm.File3dm.Read(str(result_3dm))
+    folded = _objects_on(model, "folded_creases")
+    runs = crease_runs(strip)
+    assert len(folded) == len(runs) > 0
+    colours = {"M": (255, 0, 0, 255), "V": (0, 0, 255, 255)}
+    for obj, run in zip(folded, runs):
+        strings = dict(obj.Attributes.GetUserStrings())
+        assert strings["assignment"] == run.assignment and int(strings["crease_index"]) == run.curve
+        assert json.loads(strings["fold_angles_deg"]) == pytest.approx(list(strip.fold_angle[run.edges]))
+        points = np.array([[p.X, p.Y, p.Z] for p in (obj.Geometry.Point(i) for i in range(obj.Geometry.PointCount))])
+        assert np.allclose(points, strip.folded[run.vertices], atol=1e-9)
+        assert obj.Attributes.ObjectColor == colours[run.assignment]
+        assert obj.Attributes.ColorSource == rhino3dm.ObjectColorSource.ColorFromObject
+
+
+def _brute_distance(points, polylines):
+    """Distance of each point to the nearest segment of some polylines, by brute force."""
+    a = np.vstack([p[:-1] for p in polylines])
+    b = np.vstack([p[1:] for p in polylines])
+    d = b - a
+    t = np.clip(np.einsum("psk,sk->ps", points[:, None] - a[None], d) / np.einsum("sk,sk->s", d, d), 0, 1)
+    return np.linalg.norm(points[:, None] - (a[None] + t[..., None] * d[None]), axis=-1).min(axis=1)
+
+
+def test_3dm_folded_mesh_is_coloured_by_distance_to_the_design(strip, tmp_path):
+    moved = cylinder_fold()
+    moved.folded = moved.folded.copy()
+    moved.folded[::7, 2] += 0.02 * moved.diagonal
+    path = tmp_path / "moved.3dm"
+    write_result_3dm(path, moved)
+    mesh = _objects_on(rhino3dm.File3dm.Read(str(path)), "folded_mesh")[0]
+    strings = dict(mesh.Attributes.GetUserStrings())
+    assert strings["fidelity_against"] == "design curves"
+    distances = np.array(json.loads(strings["fidelity_json"]))
+    assert distances == pytest.approx(_brute_distance(moved.folded, moved.design_curves), abs=1e-12)
+    tolerance = float(strings["fidelity_tolerance"])
+    assert tolerance == pytest.approx(0.03 * moved.diagonal), "the exact mode's crease deviation limit"
+    colours = mesh.Geometry.VertexColors
+    assert len(colours) == len(moved.folded)
+    red = np.array([colours[i][0] - colours[i][1] for i in range(len(moved.folded))])
+    far, near = distances > tolerance / 2, distances < tolerance / 10
+    assert far.any() and near.any() and red[far].min() > red[near].max(), "farther vertices are redder"
+
+
+def test_3dm_flat_pattern_keeps_the_model_orientation(tmp_path):
+    placed = []
+    for turn in (0.0, 0.7):
+        result = cylinder_fold()
+        c, s = np.cos(turn), np.sin(turn)
+        result.flat = result.flat @ np.array([[c, -s], [s, c]]).T
+        path = tmp_path / f"turned-{turn}.3dm"
+        write_result_3dm(path, result)
+        mesh = _objects_on(rhino3dm.File3dm.Read(str(path)), "flat_pattern")[0].Geometry
+        points = np.array([[v.X, v.Y] for v in (mesh.Vertices[i] for i in range(len(mesh.Vertices)))])
+        placed.append(points)
+    assert placed[1] == pytest.approx(placed[0], abs=1e-5), "an input turned in its plane is laid out the same"
+    plan = result.folded[:, :2] - result.folded[:, :2].mean(axis=0)
+    drawn = placed[0] - placed[0].mean(axis=0)
+
+    def mismatch(angle):
+        c, s = np.cos(angle), np.sin(angle)
+        return np.sum((drawn @ np.array([[c, -s], [s, c]]).T - plan) ** 2)
+
+    others = np.radians([-90, -10, -2, 2, 10, 90, 180])
+    assert all(mismatch(angle) > mismatch(0.0) for angle in others), "turned to match the model seen from above"
+    assert placed[0][:, 0].min() > result.folded[:, 0].max()
 
 
 def node_rhino3dm():

@@ -4,22 +4,32 @@ Layers (DESIGN.md §4), each with its display colour:
 
 * ``target_surface``: the target NURBS surface, when given;
 * ``design_creases``: the design curves as polylines ("design curve <i>");
-* ``folded_mesh``: the folded quad mesh;
+* ``folded_mesh``: the folded quad mesh, vertex colours by fidelity (the
+  distance of each vertex from the target surface when known, else from the
+  design curves: green on target, red at the mode's crease-deviation tolerance);
+* ``folded_creases``: the folded crease curves as 3D polylines, one per
+  mountain/valley run ("crease <i>"), coloured red (M), blue (V) or grey (F);
 * ``rulings``: the folded rulings as lines ("ruling <j>");
-* ``flat_pattern``: the flat pattern as a quad mesh in the XY plane;
+* ``flat_pattern``: the flat pattern as a quad mesh in the XY plane, and
+  creases that stay flat (``F``);
 * ``flat_mountain``, ``flat_valley``: one polyline per crease run ("crease <i>");
 * ``flat_boundary``: the closed boundary loops ("boundary outer", "boundary hole").
 
-The flat pattern lies beside the model: shifted in +x so that it starts one
-margin (a tenth of the folded diagonal) past the folded model's bounding box,
-and aligned with its lowest y.  The shift is stored as the user string
-``flat_offset`` (JSON ``[dx, dy]``) on every flat object.  Model units are
-``result.units``.  rhino3dm stores mesh vertices as float32, so each mesh also
-carries its exact float64 vertices as the user string ``vertices_json`` (JSON
-list of ``[x, y, z]``, the flat one without the shift).  Crease curves carry
-``crease_index``, ``assignment`` (M/V), ``run_index``, ``fold_angle_deg`` (the
-mean), ``fold_angle_deg_min``, ``fold_angle_deg_max`` and ``fold_angles_deg``
-(JSON, one per edge along the run).
+The flat pattern lies beside the model in the model's orientation (see
+:func:`~compas_curvefold.io.drawing.flat_placement`): turned to match the
+folded model seen from above, then shifted in +x to start one margin (a tenth
+of the folded diagonal) past the folded model's bounding box, aligned with its
+lowest y.  The placement is stored as the user string ``flat_transform``
+(JSON ``[[c, -s, dx], [s, c, dy]]``, mapping the exact flat coordinates to the
+drawn ones) on every flat object.  Model units are ``result.units``.  rhino3dm
+stores mesh vertices as float32, so each mesh also carries its exact float64
+vertices as the user string ``vertices_json`` (JSON list of ``[x, y, z]``, the
+flat one before placement); the folded mesh carries ``fidelity_json`` (the
+distance per vertex, model units), ``fidelity_against`` and
+``fidelity_tolerance`` (model units, where the colours saturate).  Crease
+curves carry ``crease_index``, ``assignment`` (M/V/F), ``run_index``,
+``fold_angle_deg`` (the mean), ``fold_angle_deg_min``, ``fold_angle_deg_max``
+and ``fold_angles_deg`` (JSON, one per edge along the run).
 """
 
 from __future__ import annotations
@@ -39,8 +49,12 @@ from compas_curvefold.geometry.nurbs import NurbsCurveData
 from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.io.drawing import boundary_loops
 from compas_curvefold.io.drawing import crease_runs
+from compas_curvefold.io.drawing import fidelity_colours
+from compas_curvefold.io.drawing import fidelity_tolerance
+from compas_curvefold.io.drawing import flat_placement
 from compas_curvefold.io.drawing import fold_angle_summary
 from compas_curvefold.io.drawing import ruling_edges
+from compas_curvefold.io.drawing import vertex_fidelity
 from compas_curvefold.io.rhino.convert import curve_to_rhino
 from compas_curvefold.io.rhino.convert import surface_to_rhino
 from compas_curvefold.io.rhino.convert import unit_system
@@ -117,6 +131,7 @@ LAYER_COLOURS = {
     "target_surface": (150, 190, 230, 255),
     "design_creases": (0, 160, 80, 255),
     "folded_mesh": (200, 200, 200, 255),
+    "folded_creases": (120, 0, 120, 255),
     "rulings": (200, 160, 0, 255),
     "flat_pattern": (225, 225, 225, 255),
     "flat_mountain": (255, 0, 0, 255),
@@ -126,6 +141,14 @@ LAYER_COLOURS = {
 
 
 ARCHIVE_VERSION = 7
+
+
+RUN_COLOURS = {"M": (255, 0, 0, 255), "V": (0, 0, 255, 255), "F": (128, 128, 128, 255)}
+"""Object colours of crease runs by assignment."""
+
+
+FLAT_LAYER = {"M": "flat_mountain", "V": "flat_valley", "F": "flat_pattern"}
+"""Layer of a flat crease run by assignment."""
 
 
 def write_result_3dm(path, result, surface_data=None):
@@ -148,10 +171,13 @@ def write_result_3dm(path, result, surface_data=None):
     layers = {name: _add_layer(model, name, colour) for name, colour in LAYER_COLOURS.items()}
     counts = dict.fromkeys(LAYER_COLOURS, 0)
 
-    def add(layer, geometry, name, strings=None):
+    def add(layer, geometry, name, strings=None, colour=None):
         attributes = rhino3dm.ObjectAttributes()
         attributes.LayerIndex = layers[layer]
         attributes.Name = name
+        if colour is not None:
+            attributes.ObjectColor = colour
+            attributes.ColorSource = rhino3dm.ObjectColorSource.ColorFromObject
         for key, value in (strings or {}).items():
             attributes.SetUserString(key, value)
         model.Objects.Add(geometry, attributes)
@@ -160,26 +186,36 @@ def write_result_3dm(path, result, surface_data=None):
     if surface_data is not None:
         add("target_surface", surface_to_rhino(surface_data, rhino3dm), "target surface")
     _add_design_curves(add, result)
-    add("folded_mesh", _mesh(result.folded, result.faces), "folded mesh", {"vertices_json": _json(result.folded)})
+    _add_folded_mesh(add, result)
+    runs = crease_runs(result)
+    _add_creases(add, result, runs, result.folded, "folded_creases", {})
     _add_rulings(add, result)
-    offset = flat_offset(result)
-    flat = np.column_stack([result.flat + offset, np.zeros(len(result.flat))])
-    shift = {"flat_offset": json.dumps([float(v) for v in offset])}
+    rotation, offset = flat_placement(result)
+    flat = np.column_stack([result.flat @ rotation.T + offset, np.zeros(len(result.flat))])
+    placement = {"flat_transform": json.dumps(np.column_stack([rotation, offset]).tolist())}
     exact = np.column_stack([result.flat, np.zeros(len(result.flat))])
-    add("flat_pattern", _mesh(flat, result.faces), "flat pattern", {"vertices_json": _json(exact), **shift})
-    _add_flat_creases(add, result, flat, shift)
+    add("flat_pattern", _mesh(flat, result.faces), "flat pattern", {"vertices_json": _json(exact), **placement})
+    _add_creases(add, result, runs, flat, None, placement)
     for number, loop in enumerate(boundary_loops(result)):
-        add("flat_boundary", _polyline(flat[loop]), "boundary outer" if number == 0 else "boundary hole", shift)
+        add("flat_boundary", _polyline(flat[loop]), "boundary outer" if number == 0 else "boundary hole", placement)
     model.Write(str(path), ARCHIVE_VERSION)
     return counts
 
 
-def flat_offset(result):
-    """The (dx, dy) shift that lays the flat pattern beside the folded model in +x, model units."""
-    margin = 0.1 * result.diagonal
-    dx = result.folded[:, 0].max() + margin - result.flat[:, 0].min()
-    dy = result.folded[:, 1].min() - result.flat[:, 1].min()
-    return np.array([dx, dy])
+def _add_folded_mesh(add, result):
+    """The folded mesh with vertex colours by fidelity and the distances as user strings."""
+    distances, against = vertex_fidelity(result)
+    tolerance = fidelity_tolerance(result)
+    mesh = _mesh(result.folded, result.faces)
+    for r, g, b in fidelity_colours(distances, tolerance):
+        mesh.VertexColors.Add(int(r), int(g), int(b))
+    strings = {
+        "vertices_json": _json(result.folded),
+        "fidelity_json": json.dumps([float(d) for d in distances]),
+        "fidelity_against": against,
+        "fidelity_tolerance": repr(float(tolerance)),
+    }
+    add("folded_mesh", mesh, "folded mesh", strings)
 
 
 def _add_layer(model, name, colour):
@@ -210,8 +246,8 @@ def _add_rulings(add, result):
         add("rulings", rhino3dm.LineCurve(rhino3dm.Point3d(*a), rhino3dm.Point3d(*b)), f"ruling {number}", strings)
 
 
-def _add_flat_creases(add, result, flat, shift):
-    runs = crease_runs(result)
+def _add_creases(add, result, runs, points, layer, extra):
+    """One polyline per crease run through ``points`` (n, 3), on ``layer`` (None: by assignment, flat layers)."""
     run_index = {}
     for run in runs:
         number = run_index.setdefault(run.curve, 0)
@@ -225,10 +261,11 @@ def _add_flat_creases(add, result, flat, shift):
             "fold_angle_deg_min": repr(angles["min"]),
             "fold_angle_deg_max": repr(angles["max"]),
             "fold_angles_deg": json.dumps([float(a) for a in result.fold_angle[run.edges]]),
-            **shift,
+            **extra,
         }
-        layer = "flat_mountain" if run.assignment == "M" else "flat_valley"
-        add(layer, _polyline(flat[run.vertices]), f"crease {run.curve}", strings)
+        colour = RUN_COLOURS[run.assignment] if layer else None
+        target = layer or FLAT_LAYER[run.assignment]
+        add(target, _polyline(points[run.vertices]), f"crease {run.curve}", strings, colour)
 
 
 def _polyline(points):
