@@ -277,7 +277,8 @@ def test_export_writes_only_the_formats_asked_for(gh, chain, tmp_path):
     run = gh.run(
         "CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "a"), formats=["fold", ".SVG"], write=True
     )
-    assert sorted(Path(p).name for p in run["files"]) == ["pattern.fold", "pattern.origami-simulator.svg", "pattern.svg"]
+    names = ["pattern.fold", "pattern.origami-simulator.svg", "pattern.svg"]
+    assert sorted(Path(p).name for p in run["files"]) == names
     idle = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "b"), write=False)
     assert idle["files"] == [] and not (tmp_path / "b").exists()
     bad = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "c"), formats=["stl"], write=True)
