@@ -102,6 +102,7 @@ def _write_html(path, result):
 def default_writers():
     """File name -> writer for every output of the folder, in writing order (the page inlines the preview)."""
     from compas_curvefold.io.fold import write_fold
+    from compas_curvefold.io.obj import write_obj
 
     return {
         "pattern.fold": write_fold,
@@ -110,6 +111,7 @@ def default_writers():
         "pattern.svg": _write_svg,
         "pattern.origami-simulator.svg": _write_origami_simulator_svg,
         "pattern.dxf": _write_dxf,
+        "folded.obj": write_obj,
         "preview.png": _write_preview,
         "report.html": _write_html,
     }

@@ -37,6 +37,7 @@ from compas_curvefold.io.drawing import chain_edges
 from compas_curvefold.io.drawing import crease_runs
 from compas_curvefold.io.dxf import write_dxf
 from compas_curvefold.io.html import write_report_html
+from compas_curvefold.io.obj import write_obj
 from compas_curvefold.io.preview import angle_sum_deviation
 from compas_curvefold.io.preview import write_preview_png
 from compas_curvefold.io.rhino.write import write_result_3dm
@@ -535,6 +536,16 @@ def test_3dm_read_back_with_the_npm_rhino3dm_binding(strip, result_3dm, tmp_path
         assert np.allclose(obj["start"], curve[0]) and np.allclose(obj["end"], curve[-1])
     creases = {int(o["crease"]) for o in data["objects"] if o["name"].startswith("crease ")}
     assert creases == set(crease_curves(strip))
+
+
+def test_obj_reads_back_as_the_folded_mesh(strip, tmp_path):
+    path = tmp_path / "folded.obj"
+    assert write_obj(path, strip) == {"vertices": len(strip.folded), "faces": len(strip.faces)}
+    lines = [line.split() for line in path.read_text().splitlines()]
+    vertices = np.array([line[1:] for line in lines if line and line[0] == "v"], dtype=float)
+    faces = np.array([line[1:] for line in lines if line and line[0] == "f"], dtype=int) - 1
+    assert np.abs(vertices - strip.folded).max() < 1e-11
+    assert np.array_equal(faces, strip.faces), "same vertex order, same counter-clockwise quads"
 
 
 # --------------------------------------------------------------------------- sheets
