@@ -1,35 +1,46 @@
-"""``preview.png``: the folded model, the flat pattern, the angle-sum deviation and the convergence history.
+"""``preview.png``: the folded model, the flat pattern, its fidelity, the fold angles and the convergence history.
 
-Four panels, after the paper's figures:
+Five panels on one page:
 
-1. the folded model in 3D, faces coloured by the mean angle-sum deviation of
-   their corners (Figure 8's yellow panel);
-2. the flat pattern in mountain/valley colours (red/blue, boundary black,
-   rulings pale yellow);
-3. the angle-sum deviation as a colour map over the flat pattern (Figure 9);
-4. the convergence history, every series of ``result.history`` (but the
-   iteration counters and the bookkeeping of the exact solve: level, start,
-   phase, damping, time) against the iteration on a log scale (Figure 3 as
-   numbers), or a note when the result came from no iterative solve.
+1. the folded model in true proportions (equal scales on x, y and z) as
+   shaded grey faces, with its creases in mountain/valley colours and, when
+   the target surface is known, the target as a pale ghost; its size is in
+   the title instead of tick labels;
+2. the flat pattern (mountain red, valley blue, flat creases grey, boundary
+   black, rulings pale yellow), each crease labelled ``crease <i>`` as in
+   ``pattern.svg``, ``report.json`` and ``result.3dm``;
+3. the fidelity map: the distance of every folded vertex from the target
+   surface (or the design curves), drawn over the flat pattern as a fraction
+   of the mode's crease-deviation tolerance (:func:`~compas_curvefold.io.drawing.fidelity_tolerance`),
+   so round-off stays green and only what nears the limit turns red;
+4. the fold angle along every crease (degrees, positive = valley) against
+   the position along it (one colour per crease, none red or blue);
+5. the convergence history on a log scale, series grouped: one colour per
+   quantity (every goal residual shares one), one line style per stage.
 
-The angle-sum deviation of a vertex is ``|sum of folded corner angles - sum of
-flat corner angles|`` in degrees: at an interior vertex the flat sum is 2 pi, so
-it is the angle defect; at a boundary vertex it shows how far the fold changed
-the boundary angle.  Drawn on matplotlib's Agg canvas directly (no pyplot,
-no display, no change to the session's backend).
+Drawn on matplotlib's Agg canvas directly (no pyplot, no display, no change
+to the session's backend), with constrained layout so no text overlaps.
 """
 
 import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
-from matplotlib.colors import Normalize
+from matplotlib.colors import LinearSegmentedColormap
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from mpl_toolkits.mplot3d.art3d import Line3DCollection
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from compas_curvefold.io.drawing import FIDELITY_RAMP
+from compas_curvefold.io.drawing import crease_runs
+from compas_curvefold.io.drawing import fidelity_tolerance
+from compas_curvefold.io.drawing import vertex_fidelity
+from compas_curvefold.io.svg import LINE_STYLES
 from compas_curvefold.metrics.measures import corner_angle_sums
 
-COLOURMAP = "YlOrRd"
+FIDELITY_MAP = LinearSegmentedColormap.from_list("fidelity", FIDELITY_RAMP / 255.0)
+"""The fidelity colours of ``result.3dm`` as a matplotlib colour map."""
 
 
 COUNTERS = ("iteration", "iterations")
@@ -39,7 +50,25 @@ COUNTERS = ("iteration", "iterations")
 BOOKKEEPING = ("divisions", "start", "phase", "seconds", "damping")
 
 
-LINE_COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "ruling": "#e6c800"}
+LINE_COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "F": "#808080", "ruling": "#e6c800"}
+
+
+STAGE_STYLES = {"develop": "-", "unfold": "--", "exact": "-", "": "-"}
+"""Line style of a history series by its stage (the part of its name before ``:``)."""
+
+
+FAMILIES = {
+    "movement": ("movement", "C0"),
+    "max_move": ("largest move", "C1"),
+    "residual": ("goal residuals", "C7"),
+    "planarity_max": ("max planarity", "C2"),
+    "angle_defect_max": ("max angle defect (rad)", "C3"),
+    "drift_max": ("max edge-length drift", "C4"),
+    "constraint_max": ("max constraint", "C5"),
+    "objective": ("objective", "C6"),
+    "step": ("step length", "C9"),
+}
+"""History quantity -> legend label and colour; any other quantity is drawn as "other" (C8)."""
 
 
 def angle_sum_deviation(result):
@@ -50,67 +79,133 @@ def angle_sum_deviation(result):
 
 
 def write_preview_png(path, result, dpi=110):
-    """Draw the four-panel preview of a result into a PNG.
+    """Draw the five-panel preview of a result into a PNG.
 
     Parameters
     ----------
     path : str or os.PathLike
     result : FoldResult
     dpi : int
-        Resolution of the 14 x 10 inch figure.
+        Resolution of the 16 x 10 inch figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The drawn figure (already saved), for inspection.
     """
-    deviation = angle_sum_deviation(result)
-    norm = Normalize(vmin=0.0, vmax=max(float(deviation.max()), 1e-12))
-    figure = Figure(figsize=(14, 10))
+    figure = Figure(figsize=(16, 10), dpi=dpi, layout="constrained")
     FigureCanvasAgg(figure)
-    _folded_panel(figure.add_subplot(2, 2, 1, projection="3d"), result, deviation, norm)
-    _pattern_panel(figure.add_subplot(2, 2, 2), result)
-    _deviation_panel(figure, figure.add_subplot(2, 2, 3), result, deviation, norm)
-    _history_panel(figure.add_subplot(2, 2, 4), result.history)
-    figure.suptitle(_headline(result, deviation))
-    figure.tight_layout()
+    grid = figure.add_gridspec(2, 3)
+    runs = crease_runs(result)
+    _folded_panel(figure.add_subplot(grid[0, :2], projection="3d"), result, runs)
+    _pattern_panel(figure.add_subplot(grid[0, 2]), result, runs)
+    _fidelity_panel(figure, figure.add_subplot(grid[1, 0]), result)
+    _fold_angle_panel(figure.add_subplot(grid[1, 1]), result, runs)
+    _history_panel(figure.add_subplot(grid[1, 2]), result.history)
+    figure.suptitle(_headline(result))
     figure.savefig(str(path), dpi=dpi)
+    return figure
 
 
-def _folded_panel(axes, result, deviation, norm):
-    colours = matplotlib.colormaps[COLOURMAP](norm(deviation[result.faces].mean(axis=1)))
-    polygons = Poly3DCollection(result.folded[result.faces], facecolors=colours, edgecolors=(0, 0, 0, 0.25), shade=True)
-    polygons.set_linewidth(0.3)
-    axes.add_collection3d(polygons)
+def _folded_panel(axes, result, runs):
     low, high = result.folded.min(axis=0), result.folded.max(axis=0)
-    axes.set_xlim(low[0], high[0])
-    axes.set_ylim(low[1], high[1])
-    axes.set_zlim(low[2], high[2])
-    axes.set_box_aspect(np.maximum(high - low, 0.02 * (high - low).max()))
-    axes.locator_params(nbins=4)
-    axes.set_title("Folded model, faces by angle-sum deviation")
-    axes.set_xlabel(f"x [{result.units}]")
-    axes.set_ylabel("y")
-    axes.set_zlabel("z")
+    size = high - low
+    axes.computed_zorder = False
+    if result.surface is not None:
+        (u0, u1), (v0, v1) = result.surface.domain
+        u, v = np.meshgrid(np.linspace(u0, u1, 21), np.linspace(v0, v1, 21))
+        ghost = result.surface.points(np.column_stack([u.ravel(), v.ravel()])).reshape(21, 21, 3)
+        axes.plot_surface(*ghost.transpose(2, 0, 1), color="#6fa8dc", alpha=0.15, linewidth=0, shade=False, zorder=1)
+        points = ghost.reshape(-1, 3)
+        low, high = np.minimum(low, points.min(axis=0)), np.maximum(high, points.max(axis=0))
+    quads = result.folded[result.faces]
+    normals = np.cross(quads[:, 2] - quads[:, 0], quads[:, 3] - quads[:, 1])
+    light = np.abs(normals @ np.array([-0.3, -0.4, 0.87])) / np.maximum(np.linalg.norm(normals, axis=1), 1e-300)
+    grey = (0.62 + 0.3 * light)[:, None] * np.ones(3)
+    faces = Poly3DCollection(quads, facecolors=grey, edgecolors=grey, linewidths=0.2, zorder=2)
+    axes.add_collection3d(faces)
+    for assignment in ("F", "V", "M"):
+        segments = [result.folded[run.vertices] for run in runs if run.assignment == assignment]
+        if segments:
+            lines = Line3DCollection(segments, colors=LINE_COLOURS[assignment], linewidths=1.8, zorder=3)
+            axes.add_collection3d(lines)
+    boundary = result.folded[result.edges[np.asarray(result.edge_kind) == "boundary"]]
+    axes.add_collection3d(Line3DCollection(boundary, colors=LINE_COLOURS["B"], linewidths=1.0, zorder=3))
+    extent = np.maximum(high - low, 1e-3 * float((high - low).max()))
+    middle = (low + high) / 2
+    for setter, centre, half in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), middle, extent / 2):
+        setter(centre - half, centre + half)
+    axes.set_box_aspect(extent, zoom=1.25)
+    axes.set_xticks([])
+    axes.set_yticks([])
+    axes.set_zticks([])
+    axes.view_init(elev=30, azim=-60)
+    ghost = ", target surface pale blue" if result.surface is not None else ""
+    dims = " x ".join(f"{v:.3g}" for v in size)
+    axes.set_title(
+        f"Folded model, true proportions: {dims} {result.units.lower()} (x, y, z); mountain red, valley blue{ghost}"
+    )
 
 
-def _pattern_panel(axes, result):
+def _pattern_panel(axes, result, runs):
     kind = np.asarray(result.edge_kind)
     segments = result.flat[result.edges]
-    layers = [
-        ("rulings", kind == "ruling", LINE_COLOURS["ruling"], 0.5),
-        ("mountain", (kind == "crease") & (result.assignment == "M"), LINE_COLOURS["M"], 1.4),
-        ("valley", (kind == "crease") & (result.assignment == "V"), LINE_COLOURS["V"], 1.4),
-        ("boundary", kind == "boundary", LINE_COLOURS["B"], 1.2),
-    ]
-    for label, mask, colour, width in layers:
-        axes.add_collection(LineCollection(segments[mask], colors=colour, linewidths=width, label=label))
-    _flat_axes(axes, result, "Flat pattern (mountain red, valley blue)")
-    axes.legend(loc="upper right", fontsize="small")
+    axes.add_collection(LineCollection(segments[kind == "ruling"], colors=LINE_COLOURS["ruling"], linewidths=0.5))
+    for run in runs:
+        axes.plot(*result.flat[run.vertices].T, color=LINE_COLOURS[run.assignment], linewidth=1.4)
+    axes.add_collection(LineCollection(segments[kind == "boundary"], colors=LINE_COLOURS["B"], linewidths=1.2))
+    _label_creases(axes, result, runs)
+    _flat_axes(axes, result)
+    handles = [Line2D([], [], color=LINE_COLOURS[k], label=LINE_STYLES[k]["label"].split(" (")[0]) for k in "MVB"]
+    axes.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, frameon=False, fontsize="small")
 
 
-def _deviation_panel(figure, axes, result, deviation, norm):
+def _label_creases(axes, result, runs):
+    """``crease <i>`` at the middle of each crease's longest run."""
+    for curve in sorted({run.curve for run in runs}):
+        run = max((r for r in runs if r.curve == curve), key=lambda r: len(r.vertices))
+        x, y = result.flat[run.vertices[len(run.vertices) // 2]]
+        axes.annotate(
+            f"crease {curve}",
+            (x, y),
+            fontsize="x-small",
+            ha="center",
+            va="bottom",
+            xytext=(0, 2),
+            textcoords="offset points",
+        )
+
+
+def _fidelity_panel(figure, axes, result):
+    distances, against = vertex_fidelity(result)
+    tolerance = fidelity_tolerance(result)
     triangles = np.concatenate([result.faces[:, [0, 1, 2]], result.faces[:, [0, 2, 3]]])
     image = axes.tripcolor(
-        result.flat[:, 0], result.flat[:, 1], triangles, deviation, shading="gouraud", cmap=COLOURMAP, norm=norm
+        *result.flat.T, triangles, distances / tolerance, shading="gouraud", cmap=FIDELITY_MAP, vmin=0.0, vmax=1.0
     )
-    _flat_axes(axes, result, "Angle-sum deviation on the flat pattern")
-    figure.colorbar(image, ax=axes, label="|folded - flat angle sum| [deg]")
+    _flat_axes(axes, result)
+    axes.set_title(f"Distance from the {against}, max {distances.max():.2g} {result.units.lower()}")
+    bar = figure.colorbar(image, ax=axes, shrink=0.8)
+    bar.set_label(f"/ tolerance {tolerance:.2g} {result.units.lower()}")
+
+
+def _fold_angle_panel(axes, result, runs):
+    lengths = np.linalg.norm(np.diff(result.flat[result.edges], axis=1)[:, 0], axis=1)
+    curves = sorted({run.curve for run in runs})
+    colours = matplotlib.colormaps["Dark2" if len(curves) <= 8 else "viridis"](np.linspace(0, 1, max(len(curves), 1)))
+    for colour, curve in zip(colours, curves):
+        edges = np.concatenate([run.edges for run in runs if run.curve == curve])
+        along = np.cumsum(lengths[edges]) - lengths[edges] / 2
+        axes.plot(
+            along / along[-1] if along[-1] > 0 else along, result.fold_angle[edges], color=colour, label=str(curve)
+        )
+    axes.axhline(0.0, color="black", linewidth=0.6)
+    axes.set_xlabel("position along the crease (0 to 1)")
+    axes.set_ylabel("fold angle [deg], + valley")
+    axes.set_title("Fold angle along each crease")
+    axes.grid(True, alpha=0.3)
+    if curves and len(curves) <= 8:
+        axes.legend(title="crease", fontsize="x-small", title_fontsize="x-small", ncol=min(len(curves), 5))
 
 
 def _stage_offsets(history):
@@ -125,45 +220,67 @@ def _stage_offsets(history):
     return offsets
 
 
+def _family(name):
+    """The :data:`FAMILIES` key of a history series name such as ``develop:residual:Planarize``."""
+    quantity = name.split(":", 1)[1] if ":" in name and name.split(":", 1)[0] in STAGE_STYLES else name
+    key = quantity.split(":", 1)[0]
+    return key if key in FAMILIES else "other"
+
+
 def _history_panel(axes, history):
     series = {
         name: np.asarray(values, dtype=float)
         for name, values in history.items()
         if len(values) and not name.endswith(COUNTERS) and name.rsplit(":", 1)[-1] not in BOOKKEEPING
     }
-    series = {name: values for name, values in series.items() if np.any(values > 0)}
+    series = {name: values for name, values in series.items() if np.any(values > 0) and "crossed" not in name}
     axes.set_title("Convergence history")
     if not series:
         axes.text(0.5, 0.5, "no iterative solve recorded", ha="center", va="center", transform=axes.transAxes)
         axes.set_axis_off()
         return
     offsets = _stage_offsets(history)
+    families, stages = {}, {}
     for name, values in series.items():
-        stage = name.split(":", 1)[0] if ":" in name else ""
+        stage = name.split(":", 1)[0] if ":" in name and name.split(":", 1)[0] in STAGE_STYLES else ""
         counter = np.asarray(history.get(f"{stage}:iteration" if stage else "iteration") or [], dtype=float)
-        x = counter + offsets[stage] if len(counter) == len(values) else np.arange(1, len(values) + 1)
-        axes.plot(x, np.where(values > 0, values, np.nan), label=name, linewidth=1)
+        x = counter + offsets.get(stage, 0) if len(counter) == len(values) else np.arange(1, len(values) + 1)
+        family = _family(name)
+        label, colour = FAMILIES.get(family, ("other", "C8"))
+        width = 0.7 if family == "residual" else 1.2
+        axes.plot(x, np.where(values > 0, values, np.nan), color=colour, linestyle=STAGE_STYLES[stage], linewidth=width)
+        families[label] = colour
+        stages[stage] = STAGE_STYLES[stage]
+    handles = [Line2D([], [], color=colour, label=label) for label, colour in families.items()]
+    if len(stages) > 1:
+        handles += [Line2D([], [], color="black", linestyle=style, label=stage) for stage, style in stages.items()]
     axes.set_yscale("log")
     axes.set_xlabel("iteration (generation, then unfolding)" if "develop" in offsets else "iteration")
     axes.set_ylabel("value (model units; rad for angles)")
-    axes.grid(True, which="both", alpha=0.3)
-    axes.legend(fontsize="x-small", ncol=2 if len(series) > 6 else 1)
+    axes.grid(True, which="major", alpha=0.3)
+    axes.legend(handles=handles, fontsize="x-small", ncol=2, loc="upper right")
 
 
-def _flat_axes(axes, result, title):
-    low, high = result.flat.min(axis=0), result.flat.max(axis=0)
-    pad = 0.03 * (high - low).max()
-    axes.set_xlim(low[0] - pad, high[0] + pad)
-    axes.set_ylim(low[1] - pad, high[1] + pad)
-    axes.set_aspect("equal")
-    axes.set_title(title)
-    axes.set_xlabel(f"x [{result.units}]")
-    axes.set_ylabel("y")
+def _flat_axes(axes, result):
+    """Equal scales on a flat panel: the data limits grow to fill the panel, so its colour bar stays beside it."""
+    axes.update_datalim(result.flat)
+    axes.margins(0.03)
+    axes.autoscale_view()
+    axes.set_aspect("equal", adjustable="datalim")
+    axes.set_xlabel(f"x [{result.units.lower()}]")
+    axes.set_ylabel(f"y [{result.units.lower()}]")
+    axes.locator_params(nbins=5)
 
 
-def _headline(result, deviation):
-    mode = result.report.get("mode", "result")
-    return (
-        f"{mode}: {len(result.folded)} vertices, {len(result.faces)} faces; "
-        f"max angle-sum deviation {deviation.max():.3g} deg"
-    )
+def _headline(result):
+    report = result.report
+    mode = report.get("mode", "result")
+    parts = [f"{mode} mode: {len(result.folded)} vertices, {len(result.faces)} faces"]
+    for key, text, unit in (
+        ("angle_defect_max", "max angle defect", " rad"),
+        ("edge_length_drift_max", "max edge-length drift", ""),
+        ("crease_deviation_max", "max crease deviation", " of the diagonal"),
+    ):
+        if report.get(key) is not None:
+            parts.append(f"{text} {report[key]:.2e}{unit}")
+    return "; ".join(parts)

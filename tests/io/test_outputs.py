@@ -35,6 +35,8 @@ from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.io.drawing import boundary_loops
 from compas_curvefold.io.drawing import chain_edges
 from compas_curvefold.io.drawing import crease_runs
+from compas_curvefold.io.drawing import fidelity_tolerance
+from compas_curvefold.io.drawing import vertex_fidelity
 from compas_curvefold.io.dxf import write_dxf
 from compas_curvefold.io.html import write_report_html
 from compas_curvefold.io.obj import write_obj
@@ -648,9 +650,90 @@ def test_preview_png_decodes_with_and_without_history(strip, tmp_path):
         path = tmp_path / name
         write_preview_png(path, result, dpi=50)
         image = matplotlib.image.imread(path)[..., :3]
-        assert image.shape[:2] == (500, 700)
+        assert image.shape[:2] == (500, 800)
         r, g, b = image[..., 0], image[..., 1], image[..., 2]
         assert np.sum((r > 0.8) & (g < 0.3) & (b < 0.3)) > 20 and np.sum((b > 0.8) & (r < 0.3) & (g < 0.3)) > 20
+
+
+@pytest.fixture(scope="module")
+def kangaroo_result():
+    """A short Kangaroo run of the reference case: a target surface, a history of many series."""
+    from compas_curvefold.kangaroo.develop import DevelopSettings
+    from compas_curvefold.pipeline.cases import built_in_case
+    from compas_curvefold.pipeline.fold import fold
+
+    return fold(built_in_case(), divisions=8, mode="kangaroo", develop_settings=DevelopSettings(iterations=150))
+
+
+def _text_boxes(figure):
+    """Window extents of every visible text of a drawn figure: titles, axis and tick labels, notes, legends."""
+    renderer = figure.canvas.get_renderer()
+    texts = [figure._suptitle] if figure._suptitle is not None else []
+    legends = []
+    for axes in figure.axes:
+        texts += [axes.title, axes._left_title, axes._right_title, axes.xaxis.label, axes.yaxis.label, *axes.texts]
+        frame = axes.get_window_extent(renderer)
+        for labels, low, high, centre in (
+            (axes.get_xticklabels(), frame.x0, frame.x1, lambda box: (box.x0 + box.x1) / 2),
+            (axes.get_yticklabels(), frame.y0, frame.y1, lambda box: (box.y0 + box.y1) / 2),
+        ):
+            texts += [t for t in labels if low - 1 <= centre(t.get_window_extent(renderer)) <= high + 1]
+        if axes.get_legend() is not None:
+            legends.append(axes.get_legend())
+    boxes = [t.get_window_extent(renderer) for t in texts if t.get_visible() and t.get_text().strip()]
+    return boxes + [legend.get_window_extent(renderer) for legend in legends]
+
+
+def _overlapping(boxes):
+    """Pairs of boxes that share more than a pixel."""
+    shrunk = [box.padded(-0.5) for box in boxes]
+    return [(a, b) for i, a in enumerate(shrunk) for b in shrunk[i + 1 :] if a.overlaps(b)]
+
+
+def test_preview_texts_never_overlap(strip, kangaroo_result, tmp_path):
+    for result in (strip, kangaroo_result):
+        figure = write_preview_png(tmp_path / "preview.png", result, dpi=60)
+        boxes = _text_boxes(figure)
+        assert len(boxes) > 30
+        assert _overlapping(boxes) == []
+
+
+def test_preview_draws_the_model_in_true_proportions_with_its_creases(kangaroo_result, tmp_path):
+    figure = write_preview_png(tmp_path / "preview.png", kangaroo_result, dpi=40)
+    model = figure.axes[0]
+    ranges = np.array([np.ptp(model.get_xlim3d()), np.ptp(model.get_ylim3d()), np.ptp(model.get_zlim3d())])
+    assert model.get_box_aspect() / model.get_box_aspect()[0] == pytest.approx(ranges / ranges[0]), "equal scales"
+    assert np.all(ranges >= np.ptp(kangaroo_result.folded, axis=0) - 1e-12)
+    lines = [c for c in model.collections if type(c).__name__ == "Line3DCollection"]
+    colours = {tuple(np.round(c.get_color()[0][:3], 3)) for c in lines}
+    assert {(1.0, 0.0, 0.0), (0.0, 0.0, 1.0)} <= colours, "mountain and valley creases in 3D"
+    drawn = sum(len(c.get_segments()) for c in lines if tuple(np.round(c.get_color()[0][:3], 3)) != (0, 0, 0))
+    assert drawn == len(crease_runs(kangaroo_result))
+    assert any(
+        type(c).__name__ == "Poly3DCollection" and c.get_alpha() == pytest.approx(0.15) for c in model.collections
+    )
+
+
+def test_preview_history_legend_groups_the_series(kangaroo_result, tmp_path):
+    figure = write_preview_png(tmp_path / "preview.png", kangaroo_result, dpi=40)
+    history = next(a for a in figure.axes if a.get_title() == "Convergence history")
+    series = [line for line in history.get_lines() if len(line.get_xdata())]
+    legend = history.get_legend()
+    entries = [(text.get_text(), handle.get_color()) for text, handle in zip(legend.get_texts(), legend.legend_handles)]
+    assert len(series) > 12 and len(entries) <= 10
+    families = [colour for label, colour in entries if label not in ("develop", "unfold")]
+    assert len(set(families)) == len(families), "one colour per family"
+    assert "goal residuals" in [label for label, _ in entries]
+
+
+def test_preview_fidelity_is_scaled_to_the_tolerance(strip, tmp_path):
+    figure = write_preview_png(tmp_path / "preview.png", strip, dpi=40)
+    panel = next(a for a in figure.axes if a.get_title().startswith("Distance from"))
+    image = panel.collections[0]
+    assert image.get_clim() == (0.0, 1.0)
+    distances, _ = vertex_fidelity(strip)
+    assert np.asarray(image.get_array()) == pytest.approx(distances / fidelity_tolerance(strip))
+    assert image.get_array().max() < 0.05, "round-off is green, not dark red"
 
 
 class _Page(HTMLParser):
