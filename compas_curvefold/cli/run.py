@@ -56,12 +56,6 @@ def print_table(report, out=None):
         print(f"  {label:<{width}}  {text}", file=out)
 
 
-def curve_count(count):
-    """How a model's curves are used: ``6 curves: 2 sheet edges, 4 folds`` (the first and last bound the sheet)."""
-    folds = max(count - 2, 0)
-    return f"{count} curves: {min(count, 2)} sheet edges, {folds} fold{'' if folds == 1 else 's'}"
-
-
 def solve_notes(report):
     """Sentences on how a solve ended: early stops and non-convergence, from a report's figures.
 
@@ -100,6 +94,7 @@ def solve_notes(report):
 
 
 def _solve_and_write(model, args, say):
+    from compas_curvefold.io.html import curve_count
     from compas_curvefold.io.outputs import check_output_dir
     from compas_curvefold.io.outputs import default_writers
     from compas_curvefold.io.outputs import sheet_writers

@@ -1,13 +1,15 @@
-"""``report.html``: one self-contained page with the figures, the harness table and the settings.
+"""``report.html``: one self-contained page with a 3D view, the figures, the harness table and the settings.
 
-Images are inlined as base64 ``data:`` URIs; the page has no scripts and no
-external resources, so it reads the same offline, from a mail attachment or a
-USB stick.  The harness table lists every scalar figure of ``result.report``;
-figures with a limit in :data:`compas_curvefold.metrics.LIMITS` for the
-report's ``mode`` get a pass/fail mark, and the page opens with the verdict.
-Nested dictionaries of the report (settings, inputs, sheets, ...) get a table
-each, a list of records a nested table; short lists are written out, longer
-ones (histories) summarised by their length and last value.
+Images are inlined as base64 ``data:`` URIs and the interactive 3D viewer
+(:mod:`compas_curvefold.io.viewer`) carries its three.js inline; the page
+loads no external resources, so it reads the same offline, from a mail
+attachment or a USB stick (the tables and figures need no JavaScript).  The
+harness table lists every scalar figure of ``result.report``; figures with a
+limit in :data:`compas_curvefold.metrics.LIMITS` for the report's ``mode`` get
+a pass/fail mark, and the page opens with the verdict.  Nested dictionaries of
+the report (settings, inputs, sheets, ...) get a table each, a list of records
+a nested table; short lists are written out, longer ones (histories)
+summarised by their length and last value.
 """
 
 import base64
@@ -16,6 +18,8 @@ import math
 import numbers
 from pathlib import Path
 
+from compas_curvefold.io.viewer import VIEWER_STYLE
+from compas_curvefold.io.viewer import viewer_html
 from compas_curvefold.metrics.limits import LIMITS
 from compas_curvefold.metrics.limits import PASSES
 
@@ -65,6 +69,8 @@ def write_report_html(path, result, images=("preview.png",)):
         "<h1>Curved-crease folding report</h1>",
         _verdict(passed, failures, unmeasured),
         _summary(result),
+        "<h2>3D view</h2>",
+        viewer_html(result),
         "<h2>Figures</h2>",
         figures,
         "<h2>Harness</h2>",
@@ -79,7 +85,7 @@ def write_report_html(path, result, images=("preview.png",)):
         '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
         '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
         f"<title>compas_curvefold report: {_text(report.get('mode', 'result'))}</title>\n"
-        f"<style>{STYLE}</style>\n</head>\n<body>\n" + "\n".join(sections) + "\n</body>\n</html>\n"
+        f"<style>{STYLE}{VIEWER_STYLE}</style>\n</head>\n<body>\n" + "\n".join(sections) + "\n</body>\n</html>\n"
     )
     path.write_text(page, encoding="utf-8")
     return {"passed": passed, "failures": failures, "images": inlined}
@@ -150,12 +156,17 @@ def _verdict(passed, failures, unmeasured):
     return "\n".join(lines)
 
 
+def curve_count(count):
+    """How a model's curves are used: ``6 curves: 2 sheet edges, 4 folds`` (the first and last bound the sheet)."""
+    folds = max(count - 2, 0)
+    return f"{count} curves: {min(count, 2)} sheet edges, {folds} fold{'' if folds == 1 else 's'}"
+
+
 def _summary(result):
     units = _text(result.units)
     kind = "closed rings" if result.closed else "open strips"
-    creases = max(len(result.design_curves) - 2, 0)
     size = f"{len(result.folded)} vertices, {len(result.faces)} faces"
-    return f"<p>{creases} creases ({kind}), {size}; units {units}.</p>"
+    return f"<p>{curve_count(len(result.design_curves))} ({kind}), {size}; units {units}.</p>"
 
 
 def _table(header, rows):

@@ -10,10 +10,10 @@ import pytest
 import rhino3dm
 
 from compas_curvefold.cli.main import main
-from compas_curvefold.cli.run import curve_count
 from compas_curvefold.cli.run import solve_notes
 from compas_curvefold.geometry.nurbs import interpolate_curve
 from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.io.html import curve_count
 from compas_curvefold.io.outputs import default_writers
 from compas_curvefold.io.rhino.write import write_case_3dm
 from compas_curvefold.io.rhino.write import write_model

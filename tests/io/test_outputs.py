@@ -7,6 +7,8 @@ html.parser reads it and headless Chromium loads it where installed.
 """
 
 import base64
+import hashlib
+import html
 import io
 import json
 import re
@@ -52,6 +54,9 @@ from compas_curvefold.io.svg import MARGIN_MM
 from compas_curvefold.io.svg import USER_UNITS_PER_MM
 from compas_curvefold.io.svg import write_origami_simulator_svg
 from compas_curvefold.io.svg import write_svg
+from compas_curvefold.io.viewer import THREE
+from compas_curvefold.io.viewer import THREE_SHA256
+from compas_curvefold.io.viewer import THREE_VERSION
 from compas_curvefold.pipeline.fold import FoldResult
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -777,10 +782,13 @@ def test_report_html_is_self_contained_with_marks(strip, page_folder):
     for result, mark in ((strip, "pass"), (failing, "fail")):
         path = page_folder / f"report-{mark}.html"
         summary = write_report_html(path, result)
+        text = path.read_text(encoding="utf-8")
         page = _Page()
-        page.feed(path.read_text(encoding="utf-8"))
-        assert "script" not in page.tags and "link" not in page.tags
+        page.feed(text)
+        assert "link" not in page.tags and "iframe" not in page.tags
         assert page.sources and all(source.startswith("data:image/png;base64,") for source in page.sources)
+        assert not re.search(r"<script[^>]*\bsrc=", text), "every script is inline"
+        assert THREE.read_text(encoding="utf-8") in text, "three.js is in the page itself"
         assert base64.b64decode(page.sources[0].split(",", 1)[1]) == preview.read_bytes()
         for key in ("mode", "vertices", "faces", "edge_length_drift_max", "iterations"):
             assert key in page.cells
@@ -792,15 +800,74 @@ def test_report_html_is_self_contained_with_marks(strip, page_folder):
     assert page.cells.count("A, B") == sum(piece["cuts"] == ["A", "B"] for piece in pieces) > 0
 
 
-@pytest.mark.skipif(not Path("/usr/bin/chromium").exists(), reason="headless Chromium is not installed")
-def test_report_html_loads_in_headless_chromium(strip, page_folder):
-    path = page_folder / "report.html"
-    write_report_html(path, strip)
-    command = ["/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom", path.as_uri()]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=60)
-    assert done.returncode == 0
-    assert "Harness" in done.stdout and 'src="data:image/png;base64,' in done.stdout
-    assert "Uncaught" not in done.stderr and "ERR_FILE_NOT_FOUND" not in done.stderr
+def test_vendored_three_is_the_recorded_release():
+    data = THREE.read_bytes()
+    assert hashlib.sha256(data).hexdigest() == THREE_SHA256
+    assert data.decode().count('const t="160"') == 1 and THREE_VERSION.startswith("0.160.")
+    readme = (THREE.parent / "README.md").read_text()
+    assert THREE_VERSION in readme and "MIT" in readme
+    assert "MIT License" in (THREE.parent / "LICENSE-three.txt").read_text()
+    assert not re.search(r"\bimport\s*[{(\"']|from\s*[\"']", data.decode()), "one module, nothing to fetch"
+
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-gl=angle",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--hide-scrollbars",
+    "--window-size=1200,1000",
+    "--virtual-time-budget=15000",
+    "--enable-logging=stderr",
+    "--v=0",
+]
+
+
+def _chromium(page, *arguments):
+    """Run headless Chromium on a page; its stdout and the page's console lines."""
+    done = subprocess.run(
+        [str(CHROMIUM), *CHROMIUM_FLAGS, *arguments, page], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line and "GL Driver Message" not in line]
+    return done.stdout, console
+
+
+def _status(dom):
+    return json.loads(html.unescape(re.search(r'<pre id="viewer-status">([^<]*)</pre>', dom).group(1)))
+
+
+@pytest.mark.skipif(not CHROMIUM.exists(), reason="headless Chromium is not installed")
+def test_report_html_viewer_renders_and_toggles_in_headless_chromium(kangaroo_result, tmp_path):
+    path = tmp_path / "report.html"
+    write_report_html(path, kangaroo_result, images=())
+    dom, console = _chromium(path.as_uri(), "--dump-dom")
+    assert "Harness" in dom and console == []
+    status = _status(dom)
+    assert status["ready"] and status["errors"] == [] and status["three"] == "160"
+    assert status["visible"] == {"model": True, "target": True, "flat": True}
+    left, top, width, height = (int(round(v)) for v in status["canvas"])
+    shots = {}
+    for name, address in (("all", path.as_uri()), ("bare", path.as_uri() + "#click=toggle-target,toggle-flat")):
+        _, console = _chromium(address, f"--screenshot={tmp_path / name}.png")
+        assert console == [], console
+        image = matplotlib.image.imread(tmp_path / f"{name}.png")[
+            top + 2 : top + height - 2, left + 2 : left + width - 2, :3
+        ]
+        shots[name] = image
+    image = shots["all"]
+    assert image.std() > 0.05, "the canvas is not blank"
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    assert np.sum((r > 0.7) & (g < 0.35) & (b < 0.35)) > 50 and np.sum((b > 0.7) & (r < 0.35) & (g < 0.35)) > 50
+    pale_blue = lambda im: np.sum(np.all(np.abs(im - [0.85, 0.9, 0.96]) < 0.06, axis=-1))  # noqa: E731
+    drawn = lambda im: np.sum(im.min(axis=-1) < 0.97)  # noqa: E731
+    assert pale_blue(image) > 2000 and pale_blue(shots["bare"]) < pale_blue(image) / 20, "the target toggles off"
+    assert drawn(shots["bare"]) < 0.8 * drawn(image), "the flat pattern toggles off"
+    dom, _ = _chromium(path.as_uri() + "#click=toggle-target", "--dump-dom")
+    assert _status(dom)["visible"] == {"model": True, "target": False, "flat": True}
 
 
 def test_loops_helper_orients_outer_ccw_and_hole_cw(ring):
