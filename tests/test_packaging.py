@@ -29,8 +29,9 @@ for name in names:
     importlib.import_module(name)
 import compas_curvefold
 from compas_curvefold.pipeline.cases import CASES, case_path
+from compas_curvefold.io.viewer import three_source
 print(json.dumps({"file": compas_curvefold.__file__, "cases": [os.path.isfile(case_path(n)) for n in CASES],
-                  "all": compas_curvefold.__all__, "fold": repr(compas_curvefold.fold)}))
+                  "all": compas_curvefold.__all__, "fold": repr(compas_curvefold.fold), "three": len(three_source())}))
 """
 
 
@@ -53,6 +54,8 @@ def test_the_wheel_holds_every_module_and_the_case_files(wheel):
         parts = module.split(".")
         assert "/".join(parts) + ".py" in names or "/".join(parts) + "/__init__.py" in names, module
     assert sum(name.startswith("compas_curvefold/data/") and name.endswith(".3dm") for name in names) >= 8
+    assets = ("three.module.min.js", "LICENSE-three.txt", "README.md")
+    assert all(f"compas_curvefold/io/assets/{name}" in names for name in assets)
 
 
 def test_every_module_imports_from_the_installed_wheel(wheel, tmp_path):
@@ -79,3 +82,4 @@ def test_every_module_imports_from_the_installed_wheel(wheel, tmp_path):
     found = json.loads(run.stdout)
     assert pathlib.Path(found["file"]).resolve().parents[0].parent == pathlib.Path(site).resolve()
     assert all(found["cases"]) and "fold" in found["all"] and "function fold" in found["fold"]
+    assert found["three"] > 600_000, "the viewer's three.js ships in the wheel"
