@@ -63,8 +63,8 @@ def solve_notes(report):
     ----------
     report : dict
         ``report.json`` figures: ``mode``, ``converged``, ``iterations`` and, in
-        Kangaroo mode, ``develop_iterations``, ``develop_kept_iteration``,
-        ``unfold_iterations`` and the ``settings`` used.
+        Kangaroo mode, ``develop_iterations``, ``unfold_iterations`` and the
+        ``settings`` used.
 
     Returns
     -------
@@ -77,10 +77,9 @@ def solve_notes(report):
         planned = settings.get("develop", {}).get("iterations")
         ran = report.get("develop_iterations")
         if planned is not None and ran is not None and ran < planned:
-            kept = report.get("develop_kept_iteration")
-            state = f"; kept the state of iteration {kept}" if kept is not None else ""
             notes.append(
-                f"develop stopped early, after {ran} of {planned} iterations: the mesh began to degenerate{state}"
+                f"develop stopped early, after {ran} of {planned} iterations: the mesh began to degenerate; "
+                "the last sound state is kept"
             )
         if not report.get("converged", True):
             limit = settings.get("unfold", {}).get("max_iterations")

@@ -133,7 +133,6 @@ def _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell)
     figures = dict(
         iterations=developed.iterations + flattened.iterations,
         develop_iterations=developed.iterations,
-        develop_kept_iteration=developed.kept_iteration,
         unfold_iterations=flattened.iterations,
         converged=bool(flattened.converged),
         develop_seconds=developed.seconds,

@@ -321,10 +321,10 @@ def test_solve_notes_say_early_stops_and_non_convergence_in_words():
     settings = {"develop": {"iterations": 2000}, "unfold": {"max_iterations": 20000}}
     calm = {"mode": "kangaroo", "converged": True, "develop_iterations": 2000, "settings": settings}
     assert solve_notes(calm) == []
-    stopped = {**calm, "develop_iterations": 1600, "develop_kept_iteration": 1590}
+    stopped = {**calm, "develop_iterations": 1600}
     assert solve_notes(stopped) == [
         "develop stopped early, after 1600 of 2000 iterations: the mesh began to degenerate; "
-        "kept the state of iteration 1590"
+        "the last sound state is kept"
     ]
     restless = {**calm, "converged": False, "unfold_iterations": 20000}
     assert "unfold did not converge" in solve_notes(restless)[0] and "20000 iterations" in solve_notes(restless)[0]
