@@ -111,8 +111,16 @@ def _build_parser():
     demo = commands.add_parser("demo", help="the built-in hyperbolic paraboloid case, end to end")
     demo.add_argument("--case", default=REFERENCE, help="built-in case; 'curvefold cases' lists them")
     solve_options(demo)
-    run = commands.add_parser("run", help="a target surface and crease curves from a .3dm file")
-    run.add_argument("input", help="the .3dm file")
+    run = commands.add_parser(
+        "run", help="a target surface and crease curves from a .3dm file, or a 2D pattern flowed onto a surface"
+    )
+    run.add_argument("input", nargs="?", default=None, help="the .3dm file with the surface and the creases")
+    run.add_argument(
+        "--pattern",
+        default=None,
+        help="a 2D crease pattern drawn elsewhere (.svg in Origami Simulator colours, or .fold) to flow onto --surface",
+    )
+    run.add_argument("--surface", default=None, help="the .3dm file with the target surface, for --pattern")
     run.add_argument(
         "--surface-layer", default="surface", help="layer of the target surface (else the only surface in the file)"
     )

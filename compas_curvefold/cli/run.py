@@ -135,10 +135,22 @@ def _demo(args, say):
 
 
 def _run(args, say):
+    from compas_curvefold.errors import InputError
+    from compas_curvefold.io.pattern import model_from_drawing
     from compas_curvefold.pipeline.model import model_from_3dm
 
-    model = model_from_3dm(args.input, surface_layer=args.surface_layer, crease_layer=args.crease_layer)
-    say(f"read {args.input}:")
+    if (args.input is None) == (args.pattern is None):
+        raise InputError("give either INPUT.3dm or --pattern DRAWING with --surface TARGET.3dm")
+    if args.pattern is not None:
+        if args.surface is None:
+            raise InputError("--pattern needs --surface TARGET.3dm, the surface to flow the pattern onto")
+        model = model_from_drawing(args.pattern, args.surface, surface_layer=args.surface_layer)
+        say(f"read {args.pattern} and the surface of {args.surface}:")
+    else:
+        if args.surface is not None:
+            raise InputError("--surface goes with --pattern; a .3dm input carries its own surface")
+        model = model_from_3dm(args.input, surface_layer=args.surface_layer, crease_layer=args.crease_layer)
+        say(f"read {args.input}:")
     for line in model.found:
         say(f"  {line}")
     return _solve_and_write(model, args, say)

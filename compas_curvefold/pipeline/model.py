@@ -35,9 +35,20 @@ class Model:
     found: List[str] = field(default_factory=list)
 
 
-def model_from_pattern(surface, pattern, name="pattern"):
-    """A model from a 2D crease pattern flowed onto a target surface (FlowAlongSrf)."""
-    return Model(flow_along_surface(pattern, surface), surface, "Meters", name)
+def model_from_pattern(surface, pattern, name="pattern", units="Meters", found=()):
+    """A model from a 2D crease pattern flowed onto a target surface (FlowAlongSrf).
+
+    Parameters
+    ----------
+    surface : target surface
+    pattern : CreasePattern
+    name : str
+    units : str
+        The surface's model units.
+    found : sequence of str
+        What the readers found, for the report.
+    """
+    return Model(flow_along_surface(pattern, surface), surface, units, name, list(found))
 
 
 def model_from_3dm(path, surface_layer="surface", crease_layer="creases"):

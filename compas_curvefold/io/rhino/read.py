@@ -177,6 +177,26 @@ def read_model(path, surface_layer: str = "surface", crease_layer: str = "crease
     return _select(_survey(path, surface_layer, crease_layer))
 
 
+def read_surface(path, surface_layer: str = "surface"):
+    """Read only the target surface of a .3dm file (a crease pattern drawn elsewhere is flowed onto it).
+
+    Returns
+    -------
+    surface : NurbsSurfaceData
+    units : str
+    found : list of str
+        The surface found, as one line (curves in the file are not used).
+
+    Raises
+    ------
+    InputError
+        As :func:`read_model` for the surface.
+    """
+    survey = _survey(path, surface_layer, "creases")
+    surface = _the_surface(survey)
+    return surface.data, survey.units, [f"#{surface.index} {surface.kind} on layer '{surface.layer}': surface"]
+
+
 def describe_model(path, surface_layer: str = "surface", crease_layer: str = "creases") -> str:
     """A listing of what a .3dm file holds and what :func:`read_model` makes of it.
 
