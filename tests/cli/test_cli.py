@@ -104,9 +104,9 @@ def ring(r):
     return curve(p, closed=True)
 
 
-def model_file(tmp_path, curves, surfaces=1, layers=True):
+def model_file(tmp_path, curves, surfaces=1, layers=True, flat=False):
     path = tmp_path / "model.3dm"
-    srf = HyparSurface(1.0, 0.1).to_nurbs()
+    srf = HyparSurface(1.0, 0.0 if flat else 0.1).to_nurbs()
     write_model(
         str(path),
         srf,
@@ -330,3 +330,18 @@ def test_solve_notes_say_early_stops_and_non_convergence_in_words():
     assert "unfold did not converge" in solve_notes(restless)[0] and "20000 iterations" in solve_notes(restless)[0]
     exact = {"mode": "exact", "converged": False, "iterations": 40}
     assert solve_notes(exact) == ["the exact solve did not converge in 40 iterations; see the limits below"]
+
+
+def test_kangaroo_on_a_flat_target_writes_flat_creases_and_says_how_it_stopped(tmp_path, capsys):
+    path = model_file(tmp_path, [line(y) for y in (-0.3, -0.1, 0.1, 0.3)], flat=True)
+    out = tmp_path / "flat"
+    code = main(["run", str(path), "--mode", "kangaroo", "--divisions", "6", "--iterations", "50", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert code in (0, 1) and sorted(os.listdir(out)) == sorted(default_writers())
+    fold = json.loads((out / "pattern.fold").read_text())
+    assert "F" in fold["edges_assignment"], "creases that stay flat are F"
+    report = json.loads((out / "report.json").read_text())
+    stopped = report["develop_iterations"] < 50
+    assert ("develop stopped early, after" in text) == stopped
+    svg = (out / "pattern.origami-simulator.svg").read_text()
+    assert 'data-assignment="F"' in svg and 'stroke="#ffff00"' in svg
