@@ -185,7 +185,7 @@ def pattern_lines(result, G):
 def deviation_colours(values):
     """Per-vertex RGB (n, 3) int, pale yellow at 0 to dark red at the largest of ``values`` (n,).
 
-    The ends of matplotlib's ``YlOrRd`` map, as in ``preview.png``.
+    The ends of matplotlib's ``YlOrRd`` map.
     """
     values = np.abs(np.asarray(values, dtype=float))
     top = float(values.max()) if values.size else 0.0
