@@ -65,7 +65,44 @@ def print_table(report, out=None):
         print(f"  {label:<{width}}  {text}", file=out)
 
 
+def solve_notes(report):
+    """Sentences on how a solve ended: early stops and non-convergence, from a report's figures.
+
+    Parameters
+    ----------
+    report : dict
+        ``report.json`` figures: ``mode``, ``converged``, ``iterations`` and, in
+        Kangaroo mode, ``develop_iterations``, ``unfold_iterations`` and the
+        ``settings`` used.
+
+    Returns
+    -------
+    list of str
+        Empty when every stage ran as planned and converged.
+    """
+    notes = []
+    settings = report.get("settings", {})
+    if report.get("mode") == "kangaroo":
+        planned = settings.get("develop", {}).get("iterations")
+        ran = report.get("develop_iterations")
+        if planned is not None and ran is not None and ran < planned:
+            notes.append(
+                f"develop stopped early, after {ran} of {planned} iterations: the mesh began to degenerate; "
+                "the last sound state is kept"
+            )
+        if not report.get("converged", True):
+            limit = settings.get("unfold", {}).get("max_iterations")
+            notes.append(
+                f"unfold did not converge: its movement stayed above the threshold for all "
+                f"{report.get('unfold_iterations', limit)} iterations; the flat pattern may be stretched"
+            )
+    elif not report.get("converged", True):
+        notes.append(f"the exact solve did not converge in {report.get('iterations')} iterations; see the limits below")
+    return notes
+
+
 def _solve_and_write(model, args, say):
+    from compas_curvefold.io.html import curve_count
     from compas_curvefold.io.outputs import check_output_dir
     from compas_curvefold.io.outputs import default_writers
     from compas_curvefold.io.outputs import sheet_writers
@@ -78,15 +115,18 @@ def _solve_and_write(model, args, say):
     out = args.out or os.path.join(os.getcwd(), f"curvefold-{model.name}")
     check_output_dir(out)
     settings = DevelopSettings() if args.iterations is None else DevelopSettings(iterations=args.iterations)
-    say(f"{len(model.curves)} creases, {args.divisions} divisions, mode {args.mode}")
+    say(f"{curve_count(len(model.curves))}; {args.divisions} divisions, mode {args.mode}")
     clock = time.perf_counter()
     result = fold(model, divisions=args.divisions, mode=args.mode, develop_settings=settings, progress=_progress(say))
+    for line in solve_notes(result.report):
+        say(f"  {line}")
     result.report["scale"] = args.scale
     writers = default_writers()
     if args.sheet is not None:
         writers.update(sheet_writers(result, args.sheet, args.scale))
         say(f"split onto {result.report['sheets']['sheets']} sheet(s) of {args.sheet[0]:g} x {args.sheet[1]:g} mm")
-    written = write_outputs(result, out, writers)
+    say("writing:")
+    written = write_outputs(result, out, writers, progress=lambda name, seconds: say(f"  {name:32s} {seconds:5.2f} s"))
     say(f"done in {time.perf_counter() - clock:.1f} s; wrote {len(written)} files to {out}")
     print_table(result.report)
     print_crease_moves(result.report)
@@ -106,10 +146,22 @@ def _demo(args, say):
 
 
 def _run(args, say):
+    from compas_curvefold.errors import InputError
+    from compas_curvefold.io.pattern import model_from_drawing
     from compas_curvefold.pipeline.model import model_from_3dm
 
-    model = model_from_3dm(args.input, surface_layer=args.surface_layer, crease_layer=args.crease_layer)
-    say(f"read {args.input}:")
+    if (args.input is None) == (args.pattern is None):
+        raise InputError("give either INPUT.3dm or --pattern DRAWING with --surface TARGET.3dm")
+    if args.pattern is not None:
+        if args.surface is None:
+            raise InputError("--pattern needs --surface TARGET.3dm, the surface to flow the pattern onto")
+        model = model_from_drawing(args.pattern, args.surface, surface_layer=args.surface_layer)
+        say(f"read {args.pattern} and the surface of {args.surface}:")
+    else:
+        if args.surface is not None:
+            raise InputError("--surface goes with --pattern; a .3dm input carries its own surface")
+        model = model_from_3dm(args.input, surface_layer=args.surface_layer, crease_layer=args.crease_layer)
+        say(f"read {args.input}:")
     for line in model.found:
         say(f"  {line}")
     return _solve_and_write(model, args, say)

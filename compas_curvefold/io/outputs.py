@@ -3,6 +3,7 @@
 import os
 import shutil
 import tempfile
+import time
 
 from compas_curvefold.errors import InputError
 from compas_curvefold.io.report_json import write_report_json
@@ -17,7 +18,7 @@ def check_output_dir(out_dir):
         raise InputError(f"the folder {parent} does not exist; create it or choose another --out")
 
 
-def write_outputs(result, out_dir, writers=None):
+def write_outputs(result, out_dir, writers=None, progress=None):
     """Write the output folder (DESIGN.md §4) all at once.
 
     Files are written into a temporary folder beside ``out_dir`` and moved in
@@ -30,6 +31,8 @@ def write_outputs(result, out_dir, writers=None):
     out_dir : str
     writers : dict of str -> callable, optional
         File (or folder) name -> ``writer(path, result)``; by default every output.
+    progress : callable, optional
+        ``progress(name, seconds)`` after each writer has finished (seconds of wall time).
 
     Returns
     -------
@@ -42,7 +45,10 @@ def write_outputs(result, out_dir, writers=None):
     staging = tempfile.mkdtemp(prefix=".curvefold-", dir=parent)
     try:
         for name, writer in writers.items():
+            clock = time.perf_counter()
             writer(os.path.join(staging, name), result)
+            if progress is not None:
+                progress(name, time.perf_counter() - clock)
         os.makedirs(out_dir, exist_ok=True)
         written = []
         for name in writers:
@@ -69,6 +75,12 @@ def _write_svg(path, result):
     write_svg(path, result, scale=result.report.get("scale", 1.0))
 
 
+def _write_origami_simulator_svg(path, result):
+    from compas_curvefold.io.svg import write_origami_simulator_svg
+
+    write_origami_simulator_svg(path, result, scale=result.report.get("scale", 1.0))
+
+
 def _write_dxf(path, result):
     from compas_curvefold.io.dxf import write_dxf
 
@@ -90,13 +102,16 @@ def _write_html(path, result):
 def default_writers():
     """File name -> writer for every output of the folder, in writing order (the page inlines the preview)."""
     from compas_curvefold.io.fold import write_fold
+    from compas_curvefold.io.obj import write_obj
 
     return {
         "pattern.fold": write_fold,
         "report.json": write_report_json,
         "result.3dm": _write_result_3dm,
         "pattern.svg": _write_svg,
+        "pattern.origami-simulator.svg": _write_origami_simulator_svg,
         "pattern.dxf": _write_dxf,
+        "folded.obj": write_obj,
         "preview.png": _write_preview,
         "report.html": _write_html,
     }

@@ -38,6 +38,7 @@ from compas_curvefold.geometry import surfaces
 from compas_curvefold.geometry.construct import construct_pleat
 from compas_curvefold.geometry.construct import midline_surface
 from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.pipeline.defaults import REFERENCE
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 """The folder of the built-in case files, ``compas_curvefold/data`` (in a source tree a link to ``data/``)."""
@@ -159,9 +160,6 @@ of their diagonal."""
 
 STRONGLY_CURVED = ("hypar-strong-arcs", "hypar-strong-6-arcs", "hypar-pleat-rings", "freeform-arcs", "reflected-pleat")
 """The cases whose design lies off its best-fit plane by at least 8 % of its diagonal."""
-
-REFERENCE = "hypar-strong-arcs"
-"""The reference case: default of ``curvefold demo`` and :func:`built_in_case`."""
 
 
 def case_model(name):

@@ -32,6 +32,8 @@ from compas_curvefold.metrics.limits import check_limits
 from compas_curvefold.metrics.limits import failed_names
 from compas_curvefold.metrics.measures import assign_mountain_valley
 from compas_curvefold.metrics.measures import fold_angles
+from compas_curvefold.pipeline.defaults import DEFAULT_MODE
+from compas_curvefold.pipeline.defaults import MODES
 
 
 @dataclass
@@ -91,12 +93,6 @@ class FoldResult:
     def diagonal(self):
         """Bounding-box diagonal of the folded mesh, model units."""
         return float(np.linalg.norm(self.folded.max(axis=0) - self.folded.min(axis=0)))
-
-
-MODES = ("kangaroo", "exact")
-"""Solve modes :func:`fold` offers."""
-DEFAULT_MODE = "exact"
-"""The mode of every front end when none is given: the CLI, :func:`fold`, the Grasshopper components, Hops."""
 
 
 def fold_result(mesh, flat, design_curves=(), units="Meters"):

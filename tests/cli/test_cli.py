@@ -3,18 +3,25 @@
 import json
 import os
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 import rhino3dm
 
 from compas_curvefold.cli.main import main
+from compas_curvefold.cli.run import solve_notes
 from compas_curvefold.geometry.nurbs import interpolate_curve
 from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.io.html import curve_count
+from compas_curvefold.io.outputs import default_writers
 from compas_curvefold.io.rhino.write import write_case_3dm
 from compas_curvefold.io.rhino.write import write_model
+from compas_curvefold.kangaroo.develop import DevelopSettings
 from compas_curvefold.pipeline.cases import REFERENCE
 from compas_curvefold.pipeline.cases import case_model
+from compas_curvefold.pipeline.cases import case_path
 
 FAST = ["--divisions", "8", "--iterations", "300", "--quiet"]
 
@@ -43,7 +50,8 @@ def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
     out = tmp_path / "demo"
     code = main(["demo", "--out", str(out), *FAST])
     _, text = finished(code, out, capsys)
-    names = {"pattern.fold", "report.json", "result.3dm", "pattern.svg", "pattern.dxf", "preview.png", "report.html"}
+    names = set(default_writers())
+    assert {"pattern.fold", "report.json", "result.3dm", "pattern.svg", "pattern.origami-simulator.svg"} <= names
     assert names <= set(os.listdir(out))
     report = json.loads((out / "report.json").read_text())
     for key in (
@@ -77,6 +85,8 @@ def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys
     assert text.strip().splitlines()[-1] == (
         "limits not met: " + ", ".join(report["limits_failed"]) if code else "all limits met"
     )
+    assert main(["validate", str(out)]) == code, "the output folder stands for its pattern.fold"
+    assert capsys.readouterr().out == text
 
 
 def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
@@ -85,6 +95,11 @@ def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
     _, out = finished(code, tmp_path / "o", capsys)
     assert "NurbsSurface on layer 'surface'" in out
     assert "develop" in out and "iterations" in out
+    count = len(case_model("hypar-waves").curves)
+    assert f"{count} curves: 2 sheet edges, {count - 2} folds;" in out
+    written = out.split("writing:")[1].splitlines()[1 : len(default_writers()) + 1]
+    assert [line.split()[0] for line in written] == list(default_writers())
+    assert all(line.split()[-1] == "s" and float(line.split()[-2]) >= 0 for line in written)
     _, out = finished(main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]), tmp_path / "e", capsys)
     assert "mode exact" in out and "exact" in out and "levels" in out
 
@@ -105,9 +120,9 @@ def ring(r):
     return curve(p, closed=True)
 
 
-def model_file(tmp_path, curves, surfaces=1, layers=True):
+def model_file(tmp_path, curves, surfaces=1, layers=True, flat=False):
     path = tmp_path / "model.3dm"
-    srf = HyparSurface(1.0, 0.1).to_nurbs()
+    srf = HyparSurface(1.0, 0.0 if flat else 0.1).to_nurbs()
     write_model(
         str(path),
         srf,
@@ -192,7 +207,7 @@ def test_bad_input_gets_one_line_exit_2_and_nothing_written(case, tmp_path, caps
         (["demo", "--divisions", "1"], "at least 2"),
         (["demo", "--iterations", "0"], "at least 1"),
         (["demo", "--divisions", "many"], "whole number"),
-        (["demo", "--mode", "magic"], "unknown mode"),
+        (["demo", "--mode", "magic"], "invalid choice: 'magic' (choose from 'kangaroo', 'exact')"),
         (["demo", "--case", "teapot"], "unknown case"),
         (["validate", "missing.fold"], "missing.fold"),
         (["frobnicate"], "invalid choice"),
@@ -201,8 +216,9 @@ def test_bad_input_gets_one_line_exit_2_and_nothing_written(case, tmp_path, caps
 def test_bad_options_get_one_line_exit_2(argv, words, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(argv) == 2
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
     assert err.startswith("error: ") and err.count("\n") == 1 and words in err
+    assert out == "", "nothing is printed before the error"
     assert os.listdir(tmp_path) == []
 
 
@@ -289,3 +305,75 @@ def test_a_run_whose_sheet_does_not_fold_exits_1_naming_the_fold_limits(tmp_path
     report, text = finished(code, out, capsys)
     assert code == 1 and {"crease_fold_median_min", "fidelity_gain_rms"} <= set(report["limits_failed"])
     assert (out / "pattern.fold").is_file() and (out / "preview.png").is_file()
+
+
+HEAVY = ("numpy", "scipy", "rhino3dm", "matplotlib", "compas", "ezdxf")
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["demo", "--help"], ["run", "--help"], ["validate", "--help"]])
+def test_help_imports_no_heavy_module(argv):
+    command = [sys.executable, "-X", "importtime", "-m", "compas_curvefold.cli.main", *argv]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "usage: curvefold" in done.stdout
+    imported = [line.split("|")[-1].strip() for line in done.stderr.splitlines() if line.startswith("import time:")]
+    assert "compas_curvefold.cli.run" in imported, "the command itself was imported"
+    assert [name for name in imported if name.split(".")[0] in HEAVY] == []
+
+
+def test_help_shows_choices_and_defaults(capsys):
+    with pytest.raises(SystemExit):
+        main(["demo", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--mode {kangaroo,exact}" in text and "(default: exact)" in text
+    assert f"(default: {REFERENCE})" in text and "(default: 32)" in text and "(default: 1:1)" in text
+    assert f"(default: {DevelopSettings().iterations})" in text
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "layer of the target surface" in text and "(default: surface)" in text
+    assert "layer of the crease curves" in text and "(default: creases)" in text
+
+
+def test_cases_prints_each_file_path(capsys):
+    from compas_curvefold.pipeline.cases import CASES
+
+    assert main(["cases"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    paths = [line.strip() for line in lines if line.strip().endswith(".3dm")]
+    assert paths == [case_path(name) for name in CASES] and all(os.path.isfile(p) for p in paths)
+    assert any(line.startswith(REFERENCE) and "(default)" in line for line in lines)
+
+
+def test_curve_count_names_sheet_edges_and_folds():
+    assert curve_count(6) == "6 curves: 2 sheet edges, 4 folds"
+    assert curve_count(3) == "3 curves: 2 sheet edges, 1 fold"
+
+
+def test_solve_notes_say_early_stops_and_non_convergence_in_words():
+    settings = {"develop": {"iterations": 2000}, "unfold": {"max_iterations": 20000}}
+    calm = {"mode": "kangaroo", "converged": True, "develop_iterations": 2000, "settings": settings}
+    assert solve_notes(calm) == []
+    stopped = {**calm, "develop_iterations": 1600}
+    assert solve_notes(stopped) == [
+        "develop stopped early, after 1600 of 2000 iterations: the mesh began to degenerate; "
+        "the last sound state is kept"
+    ]
+    restless = {**calm, "converged": False, "unfold_iterations": 20000}
+    assert "unfold did not converge" in solve_notes(restless)[0] and "20000 iterations" in solve_notes(restless)[0]
+    exact = {"mode": "exact", "converged": False, "iterations": 40}
+    assert solve_notes(exact) == ["the exact solve did not converge in 40 iterations; see the limits below"]
+
+
+def test_kangaroo_on_a_flat_target_writes_flat_creases_and_says_how_it_stopped(tmp_path, capsys):
+    path = model_file(tmp_path, [line(y) for y in (-0.3, -0.1, 0.1, 0.3)], flat=True)
+    out = tmp_path / "flat"
+    code = main(["run", str(path), "--mode", "kangaroo", "--divisions", "6", "--iterations", "50", "--out", str(out)])
+    text = capsys.readouterr().out
+    assert code in (0, 1) and sorted(os.listdir(out)) == sorted(default_writers())
+    fold = json.loads((out / "pattern.fold").read_text())
+    assert "F" in fold["edges_assignment"], "creases that stay flat are F"
+    report = json.loads((out / "report.json").read_text())
+    stopped = report["develop_iterations"] < 50
+    assert ("develop stopped early, after" in text) == stopped
+    svg = (out / "pattern.origami-simulator.svg").read_text()
+    assert 'data-assignment="F"' in svg and 'stroke="#ffff00"' in svg

@@ -36,6 +36,7 @@ from compas_curvefold.metrics.fidelity import crease_deviation_own
 from compas_curvefold.metrics.fidelity import crease_polylines
 from compas_curvefold.metrics.measures import dihedral_angles
 from compas_curvefold.pipeline import cases
+from compas_curvefold.pipeline.fold import fold
 
 CASES = {
     "cylinder-waves": lambda: (surfaces.cylinder(1.0, 0.8), pattern.parallel_waves(count=4, amplitude=0.02)),
@@ -331,7 +332,7 @@ def developability_failures(report):
     ],
 )
 def test_built_in_cases_are_exactly_developable_at_the_default_divisions(name, worst):
-    result = pipeline.fold(cases.case_model(name), divisions=32, mode="exact")
+    result = fold(cases.case_model(name), divisions=32, mode="exact")
     report = result.report
     assert report["converged"] is True
     assert developability_failures(report) == []
@@ -340,7 +341,7 @@ def test_built_in_cases_are_exactly_developable_at_the_default_divisions(name, w
 
 def test_a_sheet_that_does_not_fold_fails_the_fold_and_fidelity_limits():
     """An unfolded sheet is developable and near the design, yet the harness must not pass it."""
-    result = pipeline.fold(cases.case_model("bump-rings"), divisions=16, mode="exact")
+    result = fold(cases.case_model("bump-rings"), divisions=16, mode="exact")
     report = result.report
     assert developability_failures(report) == []
     assert report["unfolded_crease_fraction"] == 1.0 and report["crease_fold_median_min"] < 1.0
@@ -350,7 +351,7 @@ def test_a_sheet_that_does_not_fold_fails_the_fold_and_fidelity_limits():
 
 def test_waves_on_the_hypar_cannot_stay_on_their_curves():
     """Their in-sheet curvature changes sign where the hypar bends them out of the sheet: exact mode says so."""
-    result = pipeline.fold(cases.case_model("hypar-waves"), divisions=16, mode="exact")
+    result = fold(cases.case_model("hypar-waves"), divisions=16, mode="exact")
     report = result.report
     assert report["converged"] is True
     assert developability_failures(report) == []
@@ -360,7 +361,7 @@ def test_waves_on_the_hypar_cannot_stay_on_their_curves():
 
 def test_pipeline_exact_mode_meets_the_exact_limits_on_a_developable_target():
     surface, crease_pattern = CASES["cylinder-waves"]()
-    result = pipeline.fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=24, mode="exact")
+    result = fold(pipeline.model_from_pattern(surface, crease_pattern), divisions=24, mode="exact")
     report = result.report
     assert report["mode"] == "exact" and report["converged"] is True
     assert developability_failures(report) == []

@@ -7,6 +7,8 @@ html.parser reads it and headless Chromium loads it where installed.
 """
 
 import base64
+import hashlib
+import html
 import io
 import json
 import re
@@ -35,8 +37,11 @@ from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.io.drawing import boundary_loops
 from compas_curvefold.io.drawing import chain_edges
 from compas_curvefold.io.drawing import crease_runs
+from compas_curvefold.io.drawing import fidelity_tolerance
+from compas_curvefold.io.drawing import vertex_fidelity
 from compas_curvefold.io.dxf import write_dxf
 from compas_curvefold.io.html import write_report_html
+from compas_curvefold.io.obj import write_obj
 from compas_curvefold.io.preview import angle_sum_deviation
 from compas_curvefold.io.preview import write_preview_png
 from compas_curvefold.io.rhino.write import write_result_3dm
@@ -44,9 +49,15 @@ from compas_curvefold.io.sheets import sheets_summary
 from compas_curvefold.io.sheets import split_into_sheets
 from compas_curvefold.io.sheets import write_sheets_dxf
 from compas_curvefold.io.sheets import write_sheets_svg
+from compas_curvefold.io.svg import LINE_STYLES
 from compas_curvefold.io.svg import MARGIN_MM
 from compas_curvefold.io.svg import USER_UNITS_PER_MM
+from compas_curvefold.io.svg import write_origami_simulator_svg
 from compas_curvefold.io.svg import write_svg
+from compas_curvefold.io.viewer import THREE
+from compas_curvefold.io.viewer import THREE_SHA256
+from compas_curvefold.io.viewer import THREE_VERSION
+from compas_curvefold.pipeline.fold import FoldResult
 
 SVG = "{http://www.w3.org/2000/svg}"
 NPM_RHINO3DM = "8.35.0"
@@ -54,12 +65,12 @@ DESIGN_LAYERS = [
     "target_surface",
     "design_creases",
     "folded_mesh",
+    "folded_creases",
     "rulings",
     "flat_pattern",
     "flat_mountain",
     "flat_valley",
     "flat_boundary",
-    "flat_unfolded",
 ]
 
 
@@ -96,9 +107,9 @@ def runs_along(result, edges):
 # --------------------------------------------------------------------------- SVG
 
 
-def test_svg_has_true_physical_size_at_scale(strip, tmp_path):
+def test_origami_simulator_svg_has_true_physical_size_at_scale(strip, tmp_path):
     path = tmp_path / "pattern.svg"
-    write_svg(path, strip, scale=1 / 20)
+    write_origami_simulator_svg(path, strip, scale=1 / 20)
     root = ET.parse(path).getroot()
     width, height = (float(root.get(name).removesuffix("mm")) for name in ("width", "height"))
     assert root.get("width").endswith("mm") and root.get("height").endswith("mm")
@@ -110,10 +121,10 @@ def test_svg_has_true_physical_size_at_scale(strip, tmp_path):
     assert np.ptp(outline, axis=0) / USER_UNITS_PER_MM == pytest.approx(extent, abs=1e-3)
 
 
-def test_svg_vertices_stay_apart_under_origami_simulator_merge_tolerance(tmp_path):
+def test_origami_simulator_svg_vertices_stay_apart_under_origami_simulator_merge_tolerance(tmp_path):
     fine = cylinder_fold(divisions=96)
     path = tmp_path / "pattern.svg"
-    write_svg(path, fine, scale=1 / 50)
+    write_origami_simulator_svg(path, fine, scale=1 / 50)
     root = ET.parse(path).getroot()
     ends = np.array(
         [[float(line.get(k)) for k in ("x1", "y1")] for line in root.iter(f"{SVG}line")]
@@ -138,9 +149,9 @@ def test_svg_units_come_from_the_result_or_the_caller(strip, tmp_path):
         write_svg(tmp_path / "d.svg", strip, scale=0)
 
 
-def test_svg_colours_and_opacity_follow_origami_simulator(mixed, tmp_path):
+def test_origami_simulator_svg_colours_and_opacity(mixed, tmp_path):
     path = tmp_path / "pattern.svg"
-    write_svg(path, mixed, scale=0.1)
+    write_origami_simulator_svg(path, mixed, scale=0.1)
     root = ET.parse(path).getroot()
     expected = {"M": "#ff0000", "V": "#0000ff"}
     lines = root.findall(f".//{SVG}line")
@@ -156,9 +167,9 @@ def test_svg_colours_and_opacity_follow_origami_simulator(mixed, tmp_path):
     assert strokes == {"#000000", "#ff0000", "#0000ff", "#ffff00"}
 
 
-def test_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
+def test_origami_simulator_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
     path = tmp_path / "pattern.svg"
-    write_svg(path, mixed, scale=0.1)
+    write_origami_simulator_svg(path, mixed, scale=0.1)
     root = ET.parse(path).getroot()
     groups = root.findall(f".//{SVG}g[@class='crease']")
     curves = crease_curves(mixed)
@@ -178,10 +189,10 @@ def test_svg_draws_every_crease_once_as_runs(mixed, tmp_path):
     assert len(root.find(f".//{SVG}g[@id='crease-2']").findall(f"{SVG}g")) == 2
 
 
-def test_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
+def test_origami_simulator_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
     for result, loops in ((strip, 1), (ring, 2)):
         path = tmp_path / "pattern.svg"
-        write_svg(path, result, scale=0.5)
+        write_origami_simulator_svg(path, result, scale=0.5)
         paths, attributes = svgpathtools.svg2paths(str(path))
         stroke = [a.get("stroke") for a in attributes]
         assert stroke.count("#000000") == loops
@@ -193,18 +204,93 @@ def test_svg_parsed_by_svgpathtools_matches_the_pattern(strip, ring, tmp_path):
         assert sum(len(p) for p in boundary) == np.count_nonzero(result.edge_kind == "boundary")
 
 
-def test_svg_renders_with_cairosvg_in_its_colours_and_size(strip, tmp_path):
+def _render(path, dpi=96):
+    """An SVG file rendered by cairosvg on white, as (h, w, 3) floats in [0, 1]."""
+    png = cairosvg.svg2png(url=str(path), dpi=dpi, background_color="white")
+    return matplotlib.image.imread(io.BytesIO(png), format="png")[..., :3]
+
+
+def _near(image, colour, tolerance=0.12):
+    """Pixels within ``tolerance`` of an ``#rrggbb`` colour, (h, w) bool."""
+    rgb = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)]) / 255
+    return np.all(np.abs(image - rgb) < tolerance, axis=-1)
+
+
+def test_svg_for_people_renders_opaque_styles_at_true_size(mixed, tmp_path):
     path = tmp_path / "pattern.svg"
-    info = write_svg(path, strip, scale=0.1)
-    png = cairosvg.svg2png(url=str(path), dpi=96, background_color="white")
-    image = matplotlib.image.imread(io.BytesIO(png), format="png")[..., :3]
-    assert image.shape[1] == pytest.approx(info["width_mm"] / 25.4 * 96, abs=1)
-    assert image.shape[0] == pytest.approx(info["height_mm"] / 25.4 * 96, abs=1)
+    info = write_svg(path, mixed, scale=0.1)
+    image = _render(path, dpi=254)
+    assert image.shape[1] == pytest.approx(info["width_mm"] * 10, abs=1)
+    assert image.shape[0] == pytest.approx(info["height_mm"] * 10, abs=1)
+    pattern = image[: int((info["pattern_mm"][1] + 2 * MARGIN_MM) * 10)]
+    for kind, least in (("M", 500), ("V", 2000), ("B", 3000), ("ruling", 2000)):
+        assert _near(pattern, LINE_STYLES[kind]["stroke"]).sum() > least, kind
+    root = ET.parse(path).getroot()
+    runs = root.findall(f".//{SVG}g[@class='crease']/*")
+    dashes = {run.get("data-assignment"): run.get("stroke-dasharray").split() for run in runs}
+    assert len(dashes["M"]) == 4 and len(dashes["V"]) == 2, "mountain dash-dot, valley dashed"
+    assert all(element.get("opacity") is None for element in root.iter()), "every line is opaque"
+    crease_mm = sum(svgpathtools.parse_path("M" + run.get("points")).length() for run in runs)
+    creases = mixed.edges[mixed.edge_kind == "crease"]
+    expected = np.linalg.norm(np.diff(mixed.flat[creases], axis=1), axis=-1).sum() * 100
+    assert crease_mm == pytest.approx(expected, rel=1e-6), "one user unit is one millimetre"
+
+
+def test_svg_for_people_has_labels_legend_and_scale_bar(mixed, tmp_path):
+    path = tmp_path / "pattern.svg"
+    info = write_svg(path, mixed, scale=0.1)
+    root = ET.parse(path).getroot()
+    labels = [t.text for t in root.find(f".//{SVG}g[@id='labels']").iter(f"{SVG}text")]
+    interior = sorted(set(mixed.edge_curve[mixed.edge_kind == "crease"]))
+    assert labels == info["labels"] == [f"crease {c}" for c in interior]
+    legend = " ".join(t.text for t in root.find(f".//{SVG}g[@id='legend']").iter(f"{SVG}text"))
+    for word in ("mountain", "valley", "cut", "ruling", "1:10", "100 mm"):
+        assert word in legend
+    bar = root.find(f".//{SVG}g[@id='scale-bar']/{SVG}line")
+    length = float(bar.get("x2")) - float(bar.get("x1"))
+    assert length == info["scale_bar_mm"] == 50
+    text = root.find(f".//{SVG}g[@id='scale-bar']/{SVG}text").text
+    assert text == "50 mm"
+    image = _render(path, dpi=254)
+    row = int(round(float(bar.get("y1")) * 10))
+    dark = np.concatenate([[0], _near(image[row - 1 : row + 2], "#000000", 0.3).any(axis=0), [0]]).astype(int)
+    starts, stops = np.flatnonzero(np.diff(dark) == 1), np.flatnonzero(np.diff(dark) == -1)
+    assert np.max(stops - starts) / 10 == pytest.approx(50, abs=0.5), "the bar is 50 mm on paper"
+
+
+def test_origami_simulator_svg_renders_crease_pixels_at_their_opacity(strip, tmp_path):
+    path = tmp_path / "pattern.origami-simulator.svg"
+    info = write_origami_simulator_svg(path, strip, scale=0.1)
+    image = _render(path, dpi=192)
+    assert image.shape[1] == pytest.approx(info["width_mm"] / 25.4 * 192, abs=1)
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    reddish = (r > g + 0.2) & (np.abs(g - b) < 0.1)
-    bluish = (b > r + 0.2) & (np.abs(r - g) < 0.1)
-    dark = (r < 0.3) & (g < 0.3) & (b < 0.3)
-    assert reddish.sum() > 50 and bluish.sum() > 50 and dark.sum() > 50
+    creases = strip.edge_kind == "crease"
+    for assignment, (hue, others) in {"V": (b, (r, g)), "M": (r, (g, b))}.items():
+        opacity = np.abs(strip.fold_angle[creases & (strip.assignment == assignment)]).max() / 180
+        tinted = (hue > 0.95) & (np.abs(others[0] - others[1]) < 0.05) & (others[0] < 0.97)
+        assert tinted.sum() > 100, assignment
+        darkest = np.percentile(1 - others[0][tinted], 90)
+        assert darkest == pytest.approx(opacity, abs=0.08), "the tint is |fold| / 180"
+    assert (_near(image, "#000000", 0.2)).sum() > 200
+
+
+def test_flat_creases_are_drawn_apart_from_folds(strip, tmp_path):
+    copies = {"fold_angle": strip.fold_angle.copy(), "assignment": strip.assignment.copy()}
+    flat = FoldResult(**{**strip.__dict__, **copies})
+    members = np.flatnonzero((flat.edge_curve == 2) & (flat.edge_kind == "crease"))
+    flat.fold_angle[members] = 0.0
+    flat.assignment[members] = "F"
+    info = write_svg(tmp_path / "pattern.svg", flat)
+    people = ET.parse(tmp_path / "pattern.svg").getroot()
+    run = people.find(f".//{SVG}g[@id='crease-2']/*")
+    assert run.get("data-assignment") == "F" and run.get("stroke") == LINE_STYLES["F"]["stroke"]
+    assert "crease 2" in info["labels"]
+    assert "left flat" in " ".join(t.text for t in people.iter(f"{SVG}text"))
+    write_origami_simulator_svg(tmp_path / "os.svg", flat)
+    lines = ET.parse(tmp_path / "os.svg").getroot().findall(f".//{SVG}g[@id='crease-2']//{SVG}line")
+    assert {line.get("stroke") for line in lines} == {"#ffff00"} and len(lines) == len(members)
+    counts = write_dxf(tmp_path / "pattern.dxf", flat)
+    assert counts["SCORE_MOUNTAIN"] + counts["SCORE_VALLEY"] == len(crease_curves(strip)) - 1
 
 
 # --------------------------------------------------------------------------- DXF
@@ -273,12 +359,12 @@ def expected_layer_counts(result):
         "target_surface": 1,
         "design_creases": len(result.design_curves),
         "folded_mesh": 1,
+        "folded_creases": len(runs),
         "rulings": int(np.count_nonzero(result.edge_kind == "ruling")),
         "flat_pattern": 1,
         "flat_mountain": runs.count("M"),
         "flat_valley": runs.count("V"),
         "flat_boundary": 1,
-        "flat_unfolded": runs.count("F"),
     }
 
 
@@ -300,7 +386,8 @@ def test_3dm_read_back_with_rhino3dm(strip, result_3dm):
 
 def test_3dm_creases_carry_fold_angles_and_lie_beside_the_model(strip, result_3dm):
     model = rhino3dm.File3dm.Read(str(result_3dm))
-    creases = [o for o in model.Objects if o.Attributes.Name.startswith("crease ")]
+    flat_layers = {layer.Index for layer in model.Layers if layer.Name in ("flat_mountain", "flat_valley")}
+    creases = [o for o in model.Objects if o.Attributes.LayerIndex in flat_layers]
     curves = crease_curves(strip)
     assert sorted(int(o.Attributes.GetUserString("crease_index")) for o in creases) == sorted(curves)
     for obj in creases:
@@ -311,13 +398,88 @@ def test_3dm_creases_carry_fold_angles_and_lie_beside_the_model(strip, result_3d
         assert float(strings["fold_angle_deg_max"]) == pytest.approx(angles.max())
         assert float(strings["fold_angle_deg"]) == pytest.approx(angles.mean())
         assert strings["assignment"] == strip.assignment[edges[0]]
-        offset = np.array(json.loads(strings["flat_offset"]))
+        transform = np.array(json.loads(strings["flat_transform"]))
+        assert transform[:, :2] @ transform[:, :2].T == pytest.approx(np.eye(2)), "a rotation, no stretch"
         ends = strip.flat[strip.edges[edges[[0, -1]]]].reshape(-1, 2)
-        ends = ends[[np.argmin(ends[:, 0]), np.argmax(ends[:, 0])]] + offset
+        ends = ends[[np.argmin(ends[:, 0]), np.argmax(ends[:, 0])]] @ transform[:, :2].T + transform[:, 2]
         start, end = obj.Geometry.PointAtStart, obj.Geometry.PointAtEnd
         got = sorted([[start.X, start.Y, start.Z], [end.X, end.Y, end.Z]])
         assert np.allclose(got, np.column_stack([ends, [0, 0]]), atol=1e-6)
         assert ends[:, 0].min() > strip.folded[:, 0].max()
+
+
+def _objects_on(model, layer):
+    index = next(item.Index for item in model.Layers if item.Name == layer)
+    return [o for o in model.Objects if o.Attributes.LayerIndex == index]
+
+
+def test_3dm_folded_creases_are_3d_runs_coloured_by_assignment(strip, result_3dm):
+    model = rhino3dm.File3dm.Read(str(result_3dm))
+    folded = _objects_on(model, "folded_creases")
+    runs = crease_runs(strip)
+    assert len(folded) == len(runs) > 0
+    colours = {"M": (255, 0, 0, 255), "V": (0, 0, 255, 255)}
+    for obj, run in zip(folded, runs):
+        strings = dict(obj.Attributes.GetUserStrings())
+        assert strings["assignment"] == run.assignment and int(strings["crease_index"]) == run.curve
+        assert json.loads(strings["fold_angles_deg"]) == pytest.approx(list(strip.fold_angle[run.edges]))
+        points = np.array([[p.X, p.Y, p.Z] for p in (obj.Geometry.Point(i) for i in range(obj.Geometry.PointCount))])
+        assert np.allclose(points, strip.folded[run.vertices], atol=1e-9)
+        assert obj.Attributes.ObjectColor == colours[run.assignment]
+        assert obj.Attributes.ColorSource == rhino3dm.ObjectColorSource.ColorFromObject
+
+
+def _brute_distance(points, polylines):
+    """Distance of each point to the nearest segment of some polylines, by brute force."""
+    a = np.vstack([p[:-1] for p in polylines])
+    b = np.vstack([p[1:] for p in polylines])
+    d = b - a
+    t = np.clip(np.einsum("psk,sk->ps", points[:, None] - a[None], d) / np.einsum("sk,sk->s", d, d), 0, 1)
+    return np.linalg.norm(points[:, None] - (a[None] + t[..., None] * d[None]), axis=-1).min(axis=1)
+
+
+def test_3dm_folded_mesh_is_coloured_by_distance_to_the_design(strip, tmp_path):
+    moved = cylinder_fold()
+    moved.folded = moved.folded.copy()
+    moved.folded[::7, 2] += 0.02 * moved.diagonal
+    path = tmp_path / "moved.3dm"
+    write_result_3dm(path, moved)
+    mesh = _objects_on(rhino3dm.File3dm.Read(str(path)), "folded_mesh")[0]
+    strings = dict(mesh.Attributes.GetUserStrings())
+    assert strings["fidelity_against"] == "design curves"
+    distances = np.array(json.loads(strings["fidelity_json"]))
+    assert distances == pytest.approx(_brute_distance(moved.folded, moved.design_curves), abs=1e-12)
+    tolerance = float(strings["fidelity_tolerance"])
+    assert tolerance == pytest.approx(0.03 * moved.diagonal), "the exact mode's crease deviation limit"
+    colours = mesh.Geometry.VertexColors
+    assert len(colours) == len(moved.folded)
+    red = np.array([colours[i][0] - colours[i][1] for i in range(len(moved.folded))])
+    far, near = distances > tolerance / 2, distances < tolerance / 10
+    assert far.any() and near.any() and red[far].min() > red[near].max(), "farther vertices are redder"
+
+
+def test_3dm_flat_pattern_keeps_the_model_orientation(tmp_path):
+    placed = []
+    for turn in (0.0, 0.7):
+        result = cylinder_fold()
+        c, s = np.cos(turn), np.sin(turn)
+        result.flat = result.flat @ np.array([[c, -s], [s, c]]).T
+        path = tmp_path / f"turned-{turn}.3dm"
+        write_result_3dm(path, result)
+        mesh = _objects_on(rhino3dm.File3dm.Read(str(path)), "flat_pattern")[0].Geometry
+        points = np.array([[v.X, v.Y] for v in (mesh.Vertices[i] for i in range(len(mesh.Vertices)))])
+        placed.append(points)
+    assert placed[1] == pytest.approx(placed[0], abs=1e-5), "an input turned in its plane is laid out the same"
+    plan = result.folded[:, :2] - result.folded[:, :2].mean(axis=0)
+    drawn = placed[0] - placed[0].mean(axis=0)
+
+    def mismatch(angle):
+        c, s = np.cos(angle), np.sin(angle)
+        return np.sum((drawn @ np.array([[c, -s], [s, c]]).T - plan) ** 2)
+
+    others = np.radians([-90, -10, -2, 2, 10, 90, 180])
+    assert all(mismatch(angle) > mismatch(0.0) for angle in others), "turned to match the model seen from above"
+    assert placed[0][:, 0].min() > result.folded[:, 0].max()
 
 
 def node_rhino3dm():
@@ -381,6 +543,16 @@ def test_3dm_read_back_with_the_npm_rhino3dm_binding(strip, result_3dm, tmp_path
         assert np.allclose(obj["start"], curve[0]) and np.allclose(obj["end"], curve[-1])
     creases = {int(o["crease"]) for o in data["objects"] if o["name"].startswith("crease ")}
     assert creases == set(crease_curves(strip))
+
+
+def test_obj_reads_back_as_the_folded_mesh(strip, tmp_path):
+    path = tmp_path / "folded.obj"
+    assert write_obj(path, strip) == {"vertices": len(strip.folded), "faces": len(strip.faces)}
+    lines = [line.split() for line in path.read_text().splitlines()]
+    vertices = np.array([line[1:] for line in lines if line and line[0] == "v"], dtype=float)
+    faces = np.array([line[1:] for line in lines if line and line[0] == "f"], dtype=int) - 1
+    assert np.abs(vertices - strip.folded).max() < 1e-11
+    assert np.array_equal(faces, strip.faces), "same vertex order, same counter-clockwise quads"
 
 
 # --------------------------------------------------------------------------- sheets
@@ -483,9 +655,90 @@ def test_preview_png_decodes_with_and_without_history(strip, tmp_path):
         path = tmp_path / name
         write_preview_png(path, result, dpi=50)
         image = matplotlib.image.imread(path)[..., :3]
-        assert image.shape[:2] == (500, 700)
+        assert image.shape[:2] == (500, 800)
         r, g, b = image[..., 0], image[..., 1], image[..., 2]
         assert np.sum((r > 0.8) & (g < 0.3) & (b < 0.3)) > 20 and np.sum((b > 0.8) & (r < 0.3) & (g < 0.3)) > 20
+
+
+@pytest.fixture(scope="module")
+def kangaroo_result():
+    """A short Kangaroo run of the reference case: a target surface, a history of many series."""
+    from compas_curvefold.kangaroo.develop import DevelopSettings
+    from compas_curvefold.pipeline.cases import built_in_case
+    from compas_curvefold.pipeline.fold import fold
+
+    return fold(built_in_case(), divisions=8, mode="kangaroo", develop_settings=DevelopSettings(iterations=150))
+
+
+def _text_boxes(figure):
+    """Window extents of every visible text of a drawn figure: titles, axis and tick labels, notes, legends."""
+    renderer = figure.canvas.get_renderer()
+    texts = [figure._suptitle] if figure._suptitle is not None else []
+    legends = []
+    for axes in figure.axes:
+        texts += [axes.title, axes._left_title, axes._right_title, axes.xaxis.label, axes.yaxis.label, *axes.texts]
+        frame = axes.get_window_extent(renderer)
+        for labels, low, high, centre in (
+            (axes.get_xticklabels(), frame.x0, frame.x1, lambda box: (box.x0 + box.x1) / 2),
+            (axes.get_yticklabels(), frame.y0, frame.y1, lambda box: (box.y0 + box.y1) / 2),
+        ):
+            texts += [t for t in labels if low - 1 <= centre(t.get_window_extent(renderer)) <= high + 1]
+        if axes.get_legend() is not None:
+            legends.append(axes.get_legend())
+    boxes = [t.get_window_extent(renderer) for t in texts if t.get_visible() and t.get_text().strip()]
+    return boxes + [legend.get_window_extent(renderer) for legend in legends]
+
+
+def _overlapping(boxes):
+    """Pairs of boxes that share more than a pixel."""
+    shrunk = [box.padded(-0.5) for box in boxes]
+    return [(a, b) for i, a in enumerate(shrunk) for b in shrunk[i + 1 :] if a.overlaps(b)]
+
+
+def test_preview_texts_never_overlap(strip, kangaroo_result, tmp_path):
+    for result in (strip, kangaroo_result):
+        figure = write_preview_png(tmp_path / "preview.png", result, dpi=60)
+        boxes = _text_boxes(figure)
+        assert len(boxes) > 30
+        assert _overlapping(boxes) == []
+
+
+def test_preview_draws_the_model_in_true_proportions_with_its_creases(kangaroo_result, tmp_path):
+    figure = write_preview_png(tmp_path / "preview.png", kangaroo_result, dpi=40)
+    model = figure.axes[0]
+    ranges = np.array([np.ptp(model.get_xlim3d()), np.ptp(model.get_ylim3d()), np.ptp(model.get_zlim3d())])
+    assert model.get_box_aspect() / model.get_box_aspect()[0] == pytest.approx(ranges / ranges[0]), "equal scales"
+    assert np.all(ranges >= np.ptp(kangaroo_result.folded, axis=0) - 1e-12)
+    lines = [c for c in model.collections if type(c).__name__ == "Line3DCollection"]
+    colours = {tuple(np.round(c.get_color()[0][:3], 3)) for c in lines}
+    assert {(1.0, 0.0, 0.0), (0.0, 0.0, 1.0)} <= colours, "mountain and valley creases in 3D"
+    drawn = sum(len(c.get_segments()) for c in lines if tuple(np.round(c.get_color()[0][:3], 3)) != (0, 0, 0))
+    assert drawn == len(crease_runs(kangaroo_result))
+    assert any(
+        type(c).__name__ == "Poly3DCollection" and c.get_alpha() == pytest.approx(0.15) for c in model.collections
+    )
+
+
+def test_preview_history_legend_groups_the_series(kangaroo_result, tmp_path):
+    figure = write_preview_png(tmp_path / "preview.png", kangaroo_result, dpi=40)
+    history = next(a for a in figure.axes if a.get_title() == "Convergence history")
+    series = [line for line in history.get_lines() if len(line.get_xdata())]
+    legend = history.get_legend()
+    entries = [(text.get_text(), handle.get_color()) for text, handle in zip(legend.get_texts(), legend.legend_handles)]
+    assert len(series) > 12 and len(entries) <= 10
+    families = [colour for label, colour in entries if label not in ("develop", "unfold")]
+    assert len(set(families)) == len(families), "one colour per family"
+    assert "goal residuals" in [label for label, _ in entries]
+
+
+def test_preview_fidelity_is_scaled_to_the_tolerance(strip, tmp_path):
+    figure = write_preview_png(tmp_path / "preview.png", strip, dpi=40)
+    panel = next(a for a in figure.axes if a.get_title().startswith("Distance from"))
+    image = panel.collections[0]
+    assert image.get_clim() == (0.0, 1.0)
+    distances, _ = vertex_fidelity(strip)
+    assert np.asarray(image.get_array()) == pytest.approx(distances / fidelity_tolerance(strip))
+    assert image.get_array().max() < 0.05, "round-off is green, not dark red"
 
 
 class _Page(HTMLParser):
@@ -529,10 +782,13 @@ def test_report_html_is_self_contained_with_marks(strip, page_folder):
     for result, mark in ((strip, "pass"), (failing, "fail")):
         path = page_folder / f"report-{mark}.html"
         summary = write_report_html(path, result)
+        text = path.read_text(encoding="utf-8")
         page = _Page()
-        page.feed(path.read_text(encoding="utf-8"))
-        assert "script" not in page.tags and "link" not in page.tags
+        page.feed(text)
+        assert "link" not in page.tags and "iframe" not in page.tags
         assert page.sources and all(source.startswith("data:image/png;base64,") for source in page.sources)
+        assert not re.search(r"<script[^>]*\bsrc=", text), "every script is inline"
+        assert THREE.read_text(encoding="utf-8") in text, "three.js is in the page itself"
         assert base64.b64decode(page.sources[0].split(",", 1)[1]) == preview.read_bytes()
         for key in ("mode", "vertices", "faces", "edge_length_drift_max", "iterations"):
             assert key in page.cells
@@ -544,15 +800,74 @@ def test_report_html_is_self_contained_with_marks(strip, page_folder):
     assert page.cells.count("A, B") == sum(piece["cuts"] == ["A", "B"] for piece in pieces) > 0
 
 
-@pytest.mark.skipif(not Path("/usr/bin/chromium").exists(), reason="headless Chromium is not installed")
-def test_report_html_loads_in_headless_chromium(strip, page_folder):
-    path = page_folder / "report.html"
-    write_report_html(path, strip)
-    command = ["/usr/bin/chromium", "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom", path.as_uri()]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=60)
-    assert done.returncode == 0
-    assert "Harness" in done.stdout and 'src="data:image/png;base64,' in done.stdout
-    assert "Uncaught" not in done.stderr and "ERR_FILE_NOT_FOUND" not in done.stderr
+def test_vendored_three_is_the_recorded_release():
+    data = THREE.read_bytes()
+    assert hashlib.sha256(data).hexdigest() == THREE_SHA256
+    assert data.decode().count('const t="160"') == 1 and THREE_VERSION.startswith("0.160.")
+    readme = (THREE.parent / "README.md").read_text()
+    assert THREE_VERSION in readme and "MIT" in readme
+    assert "MIT License" in (THREE.parent / "LICENSE-three.txt").read_text()
+    assert not re.search(r"\bimport\s*[{(\"']|from\s*[\"']", data.decode()), "one module, nothing to fetch"
+
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-gl=angle",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--hide-scrollbars",
+    "--window-size=1200,1000",
+    "--virtual-time-budget=15000",
+    "--enable-logging=stderr",
+    "--v=0",
+]
+
+
+def _chromium(page, *arguments):
+    """Run headless Chromium on a page; its stdout and the page's console lines."""
+    done = subprocess.run(
+        [str(CHROMIUM), *CHROMIUM_FLAGS, *arguments, page], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line and "GL Driver Message" not in line]
+    return done.stdout, console
+
+
+def _status(dom):
+    return json.loads(html.unescape(re.search(r'<pre id="viewer-status">([^<]*)</pre>', dom).group(1)))
+
+
+@pytest.mark.skipif(not CHROMIUM.exists(), reason="headless Chromium is not installed")
+def test_report_html_viewer_renders_and_toggles_in_headless_chromium(kangaroo_result, tmp_path):
+    path = tmp_path / "report.html"
+    write_report_html(path, kangaroo_result, images=())
+    dom, console = _chromium(path.as_uri(), "--dump-dom")
+    assert "Harness" in dom and console == []
+    status = _status(dom)
+    assert status["ready"] and status["errors"] == [] and status["three"] == "160"
+    assert status["visible"] == {"model": True, "target": True, "flat": True}
+    left, top, width, height = (int(round(v)) for v in status["canvas"])
+    shots = {}
+    for name, address in (("all", path.as_uri()), ("bare", path.as_uri() + "#click=toggle-target,toggle-flat")):
+        _, console = _chromium(address, f"--screenshot={tmp_path / name}.png")
+        assert console == [], console
+        image = matplotlib.image.imread(tmp_path / f"{name}.png")[
+            top + 2 : top + height - 2, left + 2 : left + width - 2, :3
+        ]
+        shots[name] = image
+    image = shots["all"]
+    assert image.std() > 0.05, "the canvas is not blank"
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    assert np.sum((r > 0.7) & (g < 0.35) & (b < 0.35)) > 50 and np.sum((b > 0.7) & (r < 0.35) & (g < 0.35)) > 50
+    pale_blue = lambda im: np.sum(np.all(np.abs(im - [0.85, 0.9, 0.96]) < 0.06, axis=-1))  # noqa: E731
+    drawn = lambda im: np.sum(im.min(axis=-1) < 0.97)  # noqa: E731
+    assert pale_blue(image) > 2000 and pale_blue(shots["bare"]) < pale_blue(image) / 20, "the target toggles off"
+    assert drawn(shots["bare"]) < 0.8 * drawn(image), "the flat pattern toggles off"
+    dom, _ = _chromium(path.as_uri() + "#click=toggle-target", "--dump-dom")
+    assert _status(dom)["visible"] == {"model": True, "target": False, "flat": True}
 
 
 def test_loops_helper_orients_outer_ccw_and_hole_cw(ring):
