@@ -93,6 +93,7 @@ from compas_curvefold.exact.phases import _Solver
 from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import CurveSet
 from compas_curvefold.geometry.vectors import cross_rows
 from compas_curvefold.mesh.layout import isometric_layout
 from compas_curvefold.mesh.layout import layout_face
@@ -260,7 +261,7 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
     plain = [x0] + ([pleated_start(first, x0, settings.pleat)] if settings.pleat > 0 else [])
     x, mu = solver.best_of(runs(plain, settings), settings.damping)
     level_settings = settings
-    if settings.fold_starts and not solver.folded(x):
+    if settings.fold_starts and not solver.folded(x) and _fidelity_gain(x, first, scaled_curves) < settings.folded_gain:
         x, mu, level_settings = _folded_solve(solver, first, x0, x, mu, settings, surface, runs)
     progress(1, len(levels))
     for level, (coarse, fine) in enumerate(zip(levels[:-1], levels[1:])):
@@ -279,6 +280,21 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         bool(converged),
         time.perf_counter() - clock,
     )
+
+
+def _fidelity_gain(x, mesh, curves):
+    """How many times closer to their own design curves the vertices at x are than the curves to their best-fit plane.
+
+    The harness's ``fidelity_gain_rms`` at the vertices only, cheap enough to
+    decide whether an unfolded result already follows the design (a
+    developable target: the sheet rolls onto it) or deep pleats must be tried.
+    """
+    foot, _ = CurveSet(curves).closest(x, mesh.vertex_curve)
+    points = np.concatenate([c.points for c in curves])
+    centred = points - points.mean(axis=0)
+    normal = np.linalg.svd(centred, full_matrices=False)[2][-1]
+    result = float(np.sqrt(np.mean(np.sum((x - foot) ** 2, axis=1))))
+    return float(np.sqrt(np.mean((centred @ normal) ** 2))) / max(result, 1e-300)
 
 
 def _folded_solve(solver, first, x0, x, mu, settings, surface, runs):

@@ -66,6 +66,10 @@ class ExactSettings:
         pleated start (the pleated sheet should zigzag about the target).
     folded_fold_min : float
         ``fold_min`` of a solve from a deep pleated start, degrees.
+    folded_gain : float
+        An unfolded result whose vertices follow their design curves this many
+        times closer than a flat sheet on the design's best-fit plane (a
+        developable target) is kept without trying deep pleats.
     folded_objective_tol : float
         ``objective_tol`` of a solve from a deep pleated start (its SQP deepens
         the folds towards the design and the target in many small steps).
@@ -113,6 +117,7 @@ class ExactSettings:
     folded_surface: float = 1.0
     folded_fold_min: float = 5.0
     folded_objective_tol: float = 1e-5
+    folded_gain: float = 3.0
     folded_below: float = 2.0
     fold_max: float = 120.0
     convexity: float = 0.05

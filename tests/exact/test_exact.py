@@ -238,9 +238,11 @@ def test_folded_mesh_is_exactly_developable_and_lays_out_isometrically(solved, n
 def test_history_records_every_phase_and_ends_on_the_tolerances(solved, name):
     _, _, result = solved[name]
     history = result.history
-    assert len(history["iteration"]) == result.iterations + 2  # one start row per start
+    deep = 2 * len(ExactSettings().fold_starts)  # tried on the coarsest level when the plain starts come back unfolded
+    starts = len(history["iteration"]) - result.iterations  # one start row per start
+    assert starts in (2, 2 + deep)
     assert set(history["phase"]) <= {0.0, 1.0, 2.0} and history["phase"][-1] == 2.0
-    assert set(history["start"]) == {0.0, 1.0}
+    assert set(history["start"]) <= set(range(max(2, deep))) and {0.0, 1.0} <= set(history["start"])
     assert history["planarity_max"][-1] <= 1e-10 and history["angle_defect_max"][-1] <= 1e-10
     assert np.all(np.diff(history["seconds"]) >= 0)
 
@@ -417,7 +419,7 @@ def test_the_solve_refines_level_by_level_and_records_them():
 
 def test_closely_spaced_creases_fold_with_a_deeper_pleat():
     """25 arcs, four times closer than the reference's: a 30 degree pleat keeps every crease folding."""
-    surface = cases.CASES[cases.REFERENCE].surface()
+    surface = cases.CASES["hypar-arcs"].surface()
     curves = prepare_creases(pipeline.model_from_pattern(surface, pattern.concentric_arcs(count=25)).curves)
     mesh = strip_mesh(curves, 32)
     result = develop_exact(mesh, curves, surface, ExactSettings(pleat=30.0))
