@@ -301,7 +301,9 @@ def _folded_solve(solver, first, x0, x, mu, settings, surface, runs):
     """Deep pleated starts when the solve came back unfolded: the folded result, or the unfolded one when none holds.
 
     Every tilt of ``settings.fold_starts``, in both mountain/valley phases,
-    is followed along the homotopy to the constraints and optimised with the
+    is followed along the homotopy to the constraints (once more with
+    ``homotopy_retry`` steps when the best result has a collapsed quad or
+    a crease folded past ``fold_max``: a finer path keeps the quads convex) and optimised with the
     target surface in the objective (``folded_surface``) and the fold bound
     at ``folded_fold_min``.  The best sound one is kept when it is feasible
     and folded; its settings then solve the finer levels.
@@ -322,9 +324,12 @@ def _folded_solve(solver, first, x0, x, mu, settings, surface, runs):
     )
     deep = [pleated_start(first, x0, sense * tilt) for tilt in settings.fold_starts for sense in (1.0, -1.0)]
     solver.settings = folded_settings
-    found, found_mu = solver.best_of(runs(deep, folded_settings), settings.damping, _FOLDED_PATIENCE, settings.homotopy)
-    if solver.feasible_at(found) and solver.sound(found) and solver.folded(found):
-        return found, found_mu, folded_settings
+    for steps in (settings.homotopy, settings.homotopy_retry):
+        found, found_mu = solver.best_of(runs(deep, folded_settings), settings.damping, _FOLDED_PATIENCE, steps)
+        if solver.feasible_at(found) and solver.sound(found) and solver.folded(found):
+            return found, found_mu, folded_settings
+        if not solver.feasible_at(found) or solver.sound(found):
+            break  # a finer homotopy mends a collapsed quad, not a start that ends elsewhere
     solver.settings = settings
     solver.use(unfolded)
     return x, mu, settings

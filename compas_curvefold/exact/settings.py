@@ -61,6 +61,9 @@ class ExactSettings:
         Steps of the projection from a deep pleated start along
         ``c(x) - t c(x_start)``, ``t`` from 1 to 0 (a bare projection from
         such a start stalls on rings).
+    homotopy_retry : int
+        Steps of a second homotopy when the first one's best result is not
+        sound (a collapsed quad: the circular-pleat hypar).
     folded_surface : float
         Weight of the target surface in the objective of a solve from a deep
         pleated start (the pleated sheet should zigzag about the target).
@@ -114,6 +117,7 @@ class ExactSettings:
     pleat: float = 12.0
     fold_starts: tuple = (20.0, 30.0, 40.0)
     homotopy: int = 20
+    homotopy_retry: int = 80
     folded_surface: float = 1.0
     folded_fold_min: float = 5.0
     folded_objective_tol: float = 1e-5

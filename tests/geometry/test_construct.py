@@ -108,7 +108,13 @@ def test_the_midline_surface_passes_through_the_boundaries():
 # the strongly curved cases
 # ---------------------------------------------------------------------------
 
-CURVEDNESS = {"hypar-strong-arcs": 0.094, "hypar-pleat-rings": 0.100, "freeform-arcs": 0.103, "reflected-pleat": 0.137}
+CURVEDNESS = {
+    "hypar-strong-arcs": 0.098,
+    "hypar-strong-6-arcs": 0.094,
+    "hypar-pleat-rings": 0.100,
+    "freeform-arcs": 0.103,
+    "reflected-pleat": 0.137,
+}
 
 
 @pytest.mark.parametrize("name", list(STRONGLY_CURVED))

@@ -667,7 +667,9 @@ def kangaroo_result():
     from compas_curvefold.pipeline.cases import built_in_case
     from compas_curvefold.pipeline.fold import fold
 
-    return fold(built_in_case(), divisions=8, mode="kangaroo", develop_settings=DevelopSettings(iterations=150))
+    return fold(
+        built_in_case("hypar-arcs"), divisions=8, mode="kangaroo", develop_settings=DevelopSettings(iterations=150)
+    )
 
 
 def _text_boxes(figure):

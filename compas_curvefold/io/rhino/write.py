@@ -44,7 +44,6 @@ from typing import Sequence
 import numpy as np
 import rhino3dm
 
-from compas_curvefold.geometry import pattern as patterns
 from compas_curvefold.geometry.nurbs import NurbsCurveData
 from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.io.drawing import boundary_loops
@@ -59,7 +58,6 @@ from compas_curvefold.io.rhino.convert import curve_to_rhino
 from compas_curvefold.io.rhino.convert import surface_to_rhino
 from compas_curvefold.io.rhino.convert import unit_system
 from compas_curvefold.pipeline.cases import CURVE_POINTS
-from compas_curvefold.pipeline.cases import _case
 
 
 def write_model(
@@ -292,11 +290,10 @@ def _json(points):
 def write_case_3dm(name, path):
     """Write a built-in case as an input .3dm file (degree-3 NURBS creases through the flowed curves)."""
     from compas_curvefold.geometry.nurbs import interpolate_curve
-    from compas_curvefold.io.rhino.write import write_model
+    from compas_curvefold.pipeline.cases import case_model
 
-    case = _case(name)
-    surface = case.surface()
-    model_curves = patterns.flow_along_surface(case.pattern(), surface)
+    model = case_model(name)
+    surface, model_curves = model.surface, model.curves
     curves = []
     for c in model_curves:
         s = np.linspace(0.0, c.length, CURVE_POINTS)
