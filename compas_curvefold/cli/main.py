@@ -12,6 +12,8 @@ from compas_curvefold.cli.cases import _cases
 from compas_curvefold.cli.run import _demo
 from compas_curvefold.cli.run import _printer
 from compas_curvefold.cli.run import _run
+from compas_curvefold.cli.sweep import _sweep
+from compas_curvefold.cli.sweep import add_parser as add_sweep_parser
 from compas_curvefold.cli.validate import _validate
 from compas_curvefold.errors import InputError
 from compas_curvefold.pipeline.cases import REFERENCE
@@ -101,6 +103,7 @@ def _build_parser():
     serve.add_argument("--host", default="127.0.0.1")
     serve.add_argument("--port", type=int, default=5000)
     commands.add_parser("cases", help="list the built-in cases")
+    add_sweep_parser(commands, _whole_number)
     return parser
 
 
@@ -116,6 +119,8 @@ def main(argv=None):
             return _validate(args)
         if args.command == "cases":
             return _cases()
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "serve":
             from compas_curvefold.grasshopper.hops.server import serve
 

@@ -167,3 +167,36 @@ def _headline(result, deviation):
         f"{mode}: {len(result.folded)} vertices, {len(result.faces)} faces; "
         f"max angle-sum deviation {deviation.max():.3g} deg"
     )
+
+
+def thumbnail_png(result, dpi=40):
+    """A small PNG of a result, the folded model beside its flat pattern (a sweep gallery's thumbnail).
+
+    Parameters
+    ----------
+    result : FoldResult
+    dpi : int
+        Resolution of the 6 x 3 inch figure (240 x 120 pixels at 40 dpi).
+
+    Returns
+    -------
+    bytes
+        The PNG file's content.
+    """
+    import io
+
+    figure = Figure(figsize=(6, 3), dpi=dpi)
+    FigureCanvasAgg(figure)
+    deviation = angle_sum_deviation(result)
+    norm = Normalize(0.0, max(float(deviation.max()), 1e-9))
+    folded = figure.add_subplot(1, 2, 1, projection="3d")
+    _folded_panel(folded, result, deviation, norm)
+    pattern = figure.add_subplot(1, 2, 2)
+    _pattern_panel(pattern, result)
+    for axes in (folded, pattern):
+        axes.set_title("")
+        axes.set_axis_off()
+    pattern.get_legend().remove()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi)
+    return buffer.getvalue()

@@ -36,6 +36,8 @@ import numpy as np
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CurveSet
 from compas_curvefold.kangaroo import goals
+from compas_curvefold.kangaroo.adaptive import GenerationSchedule
+from compas_curvefold.kangaroo.adaptive import initial_ratio
 from compas_curvefold.kangaroo.solver import KangarooSolver
 from compas_curvefold.kangaroo.solver import Ramp
 from compas_curvefold.kangaroo.solver import run
@@ -66,6 +68,13 @@ class DevelopSettings:
     anchor : float
     damping : float
         Kangaroo's momentum damping.
+    adaptive : bool
+        Adapt the strengths to the design and the solve
+        (:class:`~compas_curvefold.kangaroo.adaptive.GenerationSchedule`):
+        the Planarize / OnCurve ratio starts from the design (unless
+        ``planarize_end`` is given) and is rebalanced after the ramp,
+        keeping the geometric mean of ``planarize_end`` and ``on_curve``;
+        False runs the fixed schedule (the ramp, then full strength).
     """
 
     iterations: int = 2000
@@ -76,6 +85,7 @@ class DevelopSettings:
     equal_length: float = 1.0
     anchor: float = 10000.0
     damping: float = 0.9
+    adaptive: bool = True
 
     def resolved(self, divisions):
         """A copy with the default Planarize strengths filled in for ``divisions`` segments per crease."""
@@ -216,15 +226,18 @@ def develop(mesh, curves, settings=None, progress=None):
     DevelopResult
     """
     divisions = len(mesh.faces) // (mesh.n_curves - 1)
-    settings = (settings or DevelopSettings()).resolved(divisions)
+    settings = settings or DevelopSettings()
+    given = settings.planarize_end is not None
+    settings = settings.resolved(divisions)
     settings.check()
     start = time.perf_counter()
     goal_list = generation_goals(mesh, curves, settings)
     solver = KangarooSolver(mesh.vertices, goal_list, damping=settings.damping)
     iterations = int(settings.iterations)
     ramp_length = iterations // 2 if settings.ramp_iterations is None else int(settings.ramp_iterations)
-    ramp = Ramp(goal_list[0], settings.planarize_start, settings.planarize_end, ramp_length)
     record_every = max(iterations // 200, 1)
+    schedule = adaptive_schedule(mesh, curves, goal_list, settings, given, ramp_length) if settings.adaptive else None
+    ramp = schedule or Ramp(goal_list[0], settings.planarize_start, settings.planarize_end, ramp_length)
     monitor = developability_monitor(mesh.faces, len(mesh.vertices))
     solved = run(
         solver,
@@ -234,7 +247,62 @@ def develop(mesh, curves, settings=None, progress=None):
         record_every=record_every,
         progress=progress,
         score=developability_score,
+        control=None if schedule is None else schedule.observe,
     )
     seconds = time.perf_counter() - start
     folded = mesh.with_vertices(solved.x)
+    if schedule is not None:
+        settings = replace(
+            settings,
+            planarize_end=float(goal_list[0].strength),
+            on_curve=float(goal_list[1].strength),
+            equal_length=float(goal_list[2].strength),
+        )
     return DevelopResult(folded, solved.history, solved.iterations, seconds, settings, solved.kept)
+
+
+ADAPTIVE_TARGETS = {"gain": 6.0, "angle_defect": 0.025, "deviation": 0.0025}
+"""What the adaptive schedule aims at: twice the Kangaroo limits' margins (gain >= 3, defect <= 0.05, 0.5 %)."""
+
+
+def adaptive_schedule(mesh, curves, goal_list, settings, given, ramp_length):
+    """The adaptive schedule of a generation solve (:class:`GenerationSchedule`).
+
+    Parameters
+    ----------
+    mesh : StripMesh
+        The untouched strip mesh.
+    curves : list of CreaseCurve
+        The ordered design curves.
+    goal_list : list of goals.Goal
+        From :func:`generation_goals`.
+    settings : DevelopSettings
+        Resolved.
+    given : bool
+        True when the user set ``planarize_end``: its ratio to ``on_curve``
+        is then the start, not the design's.
+    ramp_length : int
+    """
+    points = mesh.vertices
+    baseline = float(face_planarity(points, mesh.faces).max())
+    corners = points[mesh.faces]
+    face_diagonal = float(np.mean(np.linalg.norm(corners[:, 2] - corners[:, 0], axis=1)))
+    diagonal = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+    if given:
+        ratio = settings.planarize_end / max(settings.on_curve, 1e-300)
+    else:
+        ratio = initial_ratio(baseline, face_diagonal, diagonal, ADAPTIVE_TARGETS)
+    mean = float(np.sqrt(settings.planarize_end * settings.on_curve))
+    return GenerationSchedule(
+        goal_list[0],
+        goal_list[1],
+        goal_list[2],
+        mean,
+        ratio,
+        ramp_length,
+        ADAPTIVE_TARGETS,
+        baseline,
+        diagonal,
+        [c.points for c in curves],
+        window=max(int(settings.iterations) // 40, 1),
+    )

@@ -17,7 +17,10 @@ maximum iteration count, like Kangaroo's Zombie solver.  Either can be
 given a score of the recorded states: it then stops once the particles have
 clearly left the sound states (a degenerating or diverging solve), as a user
 stops the live solver, and returns the last sound state (:func:`run`) or the
-best-scored one (:func:`zombie`).
+best-scored one (:func:`zombie`).  Either can be given a ``control``: a
+schedule that reads the recorded figures and sets goal strengths between
+iterations (:mod:`~compas_curvefold.kangaroo.adaptive`); the update rule
+itself never changes.
 """
 
 from dataclasses import dataclass
@@ -180,6 +183,12 @@ def _record(history, solver, a, monitor):
             history.setdefault(key, []).append(float(value))
 
 
+def _control(control, history, solver, iteration):
+    """Hand a control hook the figures just recorded and the positions."""
+    if control is not None:
+        control(iteration, {key: values[-1] for key, values in history.items()}, solver.x)
+
+
 def run(
     solver,
     iterations,
@@ -189,6 +198,7 @@ def run(
     progress: Optional[Callable] = None,
     score: Optional[Callable] = None,
     give_up=10.0,
+    control: Optional[Callable] = None,
 ):
     """Iterate ``iterations`` times under strength ramps (Kangaroo's live Solver, stopped by hand).
 
@@ -214,6 +224,11 @@ def run(
         at an iteration (the history keys and their values there).
     give_up : float
         Factor over the best score at which a scored run stops.
+    control : callable, optional
+        ``control(iteration, figures, x)``, called after every iteration
+        (1-based) with the figures recorded last and the positions; it may
+        set goal strengths for the next iteration (where a ramp sets the
+        same goal, the ramp wins).
 
     Returns
     -------
@@ -234,6 +249,7 @@ def run(
             _record(history, solver, a, monitor)
             if not best.offer(history, solver.x, i + 1):
                 break
+        _control(control, history, solver, i + 1)
         if progress is not None and (i + 1) % tick == 0:
             progress(i + 1, iterations)
     return best.result(solver, i + 1, False, history)
@@ -248,6 +264,7 @@ def zombie(
     progress=None,
     score: Optional[Callable] = None,
     give_up=10.0,
+    control: Optional[Callable] = None,
 ):
     """Run to convergence like Kangaroo's Zombie solver.
 
@@ -255,7 +272,7 @@ def zombie(
     ``threshold`` (model units squared per iteration squared), or after
     ``max_iterations``; with a ``score``, as :func:`run`, it keeps the
     best-scored recorded state and stops once the score has grown past
-    ``give_up`` times it.
+    ``give_up`` times it; a ``control`` is called as in :func:`run`.
 
     Returns
     -------
@@ -274,6 +291,7 @@ def zombie(
             _record(history, solver, a, monitor)
             if not best.offer(history, solver.x, i + 1):
                 break
+        _control(control, history, solver, i + 1)
         if progress is not None and (i + 1) % tick == 0:
             progress(i + 1, max_iterations)
         if i % 10 == 9 and solver.movement() < threshold:

@@ -34,6 +34,7 @@ from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.curves import CurveSet
 from compas_curvefold.kangaroo import goals
+from compas_curvefold.kangaroo.adaptive import UnfoldingSchedule
 from compas_curvefold.kangaroo.solver import KangarooSolver
 from compas_curvefold.kangaroo.solver import zombie
 from compas_curvefold.mesh.layout import central_face
@@ -60,6 +61,11 @@ class UnfoldSettings:
         squared bounding-box diagonal.
     max_iterations : int
     damping : float
+    adaptive : bool
+        Raise Length, Hinge and OnPlane from drift, overlaps and
+        out-of-plane motion during the solve
+        (:class:`~compas_curvefold.kangaroo.adaptive.UnfoldingSchedule`);
+        False keeps the strengths fixed.
     """
 
     on_plane: float = 1.0
@@ -70,6 +76,7 @@ class UnfoldSettings:
     threshold: float = 1e-15
     max_iterations: int = 20000
     damping: float = 0.9
+    adaptive: bool = True
 
     def check(self):
         """Raise InputError on settings no solve can use."""
@@ -188,7 +195,12 @@ def unfold(mesh, settings=None, progress=None):
     start = np.zeros_like(folded)
     start[:, :2] = lay_out_faces(folded, mesh.faces, central_face(mesh))
     diagonal = float(np.linalg.norm(folded.max(axis=0) - folded.min(axis=0)))
-    solver = KangarooSolver(start, unfolding_goals(folded, start, mesh, settings), damping=settings.damping)
+    goal_list = unfolding_goals(folded, start, mesh, settings)
+    solver = KangarooSolver(start, goal_list, damping=settings.damping)
+    schedule = None
+    if settings.adaptive:
+        on_plane, length, hinge, _ = goal_list
+        schedule = UnfoldingSchedule(length, hinge, on_plane, mesh.faces, diagonal)
     solved = zombie(
         solver,
         threshold=settings.threshold * diagonal**2,
@@ -196,6 +208,7 @@ def unfold(mesh, settings=None, progress=None):
         monitor=drift_monitor(folded, mesh.edges),
         progress=progress,
         score=_drift_score,
+        control=None if schedule is None else schedule.observe,
     )
     flat = counter_clockwise(solved.x[:, :2].copy(), mesh.faces)
     return UnfoldResult(flat, solved.history, solved.iterations, solved.converged, time.perf_counter() - clock)

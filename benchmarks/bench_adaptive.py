@@ -1,0 +1,100 @@
+"""The six trial designs in Kangaroo mode: the fixed schedule against the adaptive one (issue #13).
+
+For every design of :mod:`compas_curvefold.pipeline.designs` (the Rhino one
+written to a .3dm file with rhino3dm and read back as ``curvefold run``
+does) the Kangaroo mode runs once with ``adaptive=False`` (the fixed
+schedule, before) and once with the default adaptive one (after), and the
+table gives planarity gain, drift, crease deviation, overlapping flat faces,
+fidelity against a flat sheet and seconds, and whether the limits are met.
+
+Fidelity against a flat sheet is the design curves' rms distance from their
+best-fit plane (how far a flat sheet stays from the design) over the
+result's rms crease deviation: above 1 the folded result is closer to the
+design than a flat sheet.
+
+    python benchmarks/bench_adaptive.py [--divisions 32] [--jobs 2] [--designs a,b]
+"""
+
+import argparse
+import os
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from compas_curvefold.kangaroo.develop import DevelopSettings
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+from compas_curvefold.metrics.limits import check_limits
+from compas_curvefold.pipeline.designs import DESIGNS
+from compas_curvefold.pipeline.designs import design_model
+from compas_curvefold.pipeline.fold import fold
+from compas_curvefold.pipeline.sweep import flat_sheet_fidelity
+
+
+def trial_model(name, folder):
+    """The model of a trial design; the Rhino one goes through a .3dm file."""
+    model = design_model(name)
+    if name != "rhino-nurbs":
+        return model
+    from compas_curvefold.geometry.nurbs import interpolate_curve
+    from compas_curvefold.io.rhino.write import write_model
+    from compas_curvefold.pipeline.model import model_from_3dm
+
+    curves = [interpolate_curve(c.at_lengths(np.linspace(0.0, c.length, 129)), degree=3) for c in model.curves]
+    path = os.path.join(folder, f"{name}.3dm")
+    write_model(path, model.surface.to_nurbs(), curves, units=model.units, as_brep=True)
+    return model_from_3dm(path)
+
+
+def one(job):
+    name, adaptive, divisions = job
+    with tempfile.TemporaryDirectory() as folder:
+        model = trial_model(name, folder)
+        clock = time.perf_counter()
+        try:
+            result = fold(
+                model,
+                divisions=divisions,
+                mode="kangaroo",
+                develop_settings=DevelopSettings(adaptive=adaptive),
+                unfold_settings=UnfoldSettings(adaptive=adaptive),
+            )
+        except Exception as error:  # a run that fails is a row of the table
+            return name, adaptive, {"error": f"{type(error).__name__}: {error}"}
+        report = result.report
+        report["fidelity_vs_flat"] = flat_sheet_fidelity(result)
+        report["wall"] = time.perf_counter() - clock
+        report["failures"] = check_limits(report, "kangaroo")
+        return name, adaptive, report
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--divisions", type=int, default=32)
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--designs", default=",".join(DESIGNS))
+    parser.add_argument("--schedules", default="fixed,adaptive")
+    args = parser.parse_args()
+    names = args.designs.split(",")
+    schedules = [s == "adaptive" for s in args.schedules.split(",")]
+    jobs = [(name, adaptive, args.divisions) for name in names for adaptive in schedules]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        rows = list(pool.map(one, jobs))
+    print("| design | schedule | gain | drift | deviation | overlaps | fidelity vs flat | seconds | limits |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, adaptive, r in rows:
+        schedule = "adaptive" if adaptive else "fixed"
+        if "error" in r:
+            print(f"| {name} | {schedule} | {r['error']} |||||||")
+            continue
+        met = "met" if not r["failures"] else "; ".join(r["failures"])
+        print(
+            f"| {name} | {schedule} | {r['planarity_gain']:.2f} | {r['edge_length_drift_max']:.2%} "
+            f"| {r['crease_deviation_max']:.2%} | {r['flat_overlaps']} | {r['fidelity_vs_flat']:.1f} "
+            f"| {r['seconds']:.1f} | {met} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
