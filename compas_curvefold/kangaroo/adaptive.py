@@ -103,7 +103,7 @@ class GenerationSchedule:
         self.window, self.collapse = int(window), collapse
         self.clock = 0.0  # ramp progress in iterations, sliding back while segments collapse
         self.held, self.next_hold = False, 0
-        self.step, self.direction, self.next_check = 4.0, 0, self.ramp_iterations + self.window
+        self.step, self.direction, self.next_check = 4.0, 0, self.window
         self.log = []
 
     def strength(self, i):
@@ -139,15 +139,16 @@ class GenerationSchedule:
             self.equal_length.strength *= 1.5
             self.ratio /= 2.0
             self.log.append((iteration, "hold", self.ratio))
-        if iteration < self.next_check or self.clock < self.ramp_iterations:
+        if iteration < self.next_check:
             return
         self.next_check = iteration + self.window
+        ramping = self.clock < self.ramp_iterations
         gain = self.baseline / max(figures["planarity_max"], 1e-300)
         developability = max(self.targets["gain"] / gain, figures["angle_defect_max"] / self.targets["angle_defect"])
         fidelity = self.deviation(x) / self.targets["deviation"]
-        if fidelity > 1.0 and fidelity >= developability:
+        if fidelity > 1.0 and (ramping or fidelity >= developability):
             direction = -1
-        elif developability > 1.0:
+        elif developability > 1.0 and not ramping:
             direction = 1
         else:
             return
