@@ -2,7 +2,8 @@
 
 ``python tests/helpers/stored_results.py`` writes ``tests/data/stored_results.npz`` from the
 current code: the folded and flat coordinates and the main harness figures of
-``fold(case_model(name), divisions=DIVISIONS, mode=mode)``.  Regenerate it only in a commit
+``fold(case_model(name), divisions=DIVISIONS, mode=mode)``, and for ``kangaroo-fixed`` the Kangaroo
+mode with the fixed schedule (``adaptive=False`` in both solves).  Regenerate it only in a commit
 whose purpose is to change results, and say so there.
 """
 
@@ -13,16 +14,22 @@ import numpy as np
 
 STORE = pathlib.Path(__file__).resolve().parents[1] / "data" / "stored_results.npz"
 DIVISIONS = 12
-MODES = ("kangaroo", "exact")
+MODES = ("kangaroo", "kangaroo-fixed", "exact")
 FIGURES = ("planarity_max", "angle_defect_max", "edge_length_drift_max", "crease_deviation_max", "iterations")
 
 
 def compute(name, mode):
     """Folded (n, 3), flat (n, 2) and figures of one case in one mode."""
+    from compas_curvefold.kangaroo.develop import DevelopSettings
+    from compas_curvefold.kangaroo.unfold import UnfoldSettings
     from compas_curvefold.pipeline.cases import case_model
     from compas_curvefold.pipeline.fold import fold
 
-    result = fold(case_model(name), divisions=DIVISIONS, mode=mode)
+    if mode == "kangaroo-fixed":
+        fixed = {"develop_settings": DevelopSettings(adaptive=False), "unfold_settings": UnfoldSettings(adaptive=False)}
+        result = fold(case_model(name), divisions=DIVISIONS, mode="kangaroo", **fixed)
+    else:
+        result = fold(case_model(name), divisions=DIVISIONS, mode=mode)
     return result.folded, result.flat, {key: result.report[key] for key in FIGURES}
 
 
