@@ -12,7 +12,8 @@ best-fit plane (how far a flat sheet stays from the design) over the
 result's rms crease deviation: above 1 the folded result is closer to the
 design than a flat sheet.
 
-    python benchmarks/bench_adaptive.py [--divisions 32] [--jobs 2] [--designs a,b]
+    python benchmarks/bench_adaptive.py [--divisions 32] [--jobs 2] [--designs a,b] [--schedules fixed,adaptive]
+    python benchmarks/bench_adaptive.py --write-3dm DIR   # the designs as .3dm files, for curvefold sweep
 """
 
 import argparse
@@ -32,18 +33,30 @@ from compas_curvefold.pipeline.fold import fold
 from compas_curvefold.pipeline.sweep import flat_sheet_fidelity
 
 
-def trial_model(name, folder):
-    """The model of a trial design; the Rhino one goes through a .3dm file."""
-    model = design_model(name)
-    if name != "rhino-nurbs":
-        return model
+def write_design_3dm(name, path):
+    """Write a trial design as an input .3dm file: its surface and degree-3 NURBS creases through its curves."""
     from compas_curvefold.geometry.nurbs import interpolate_curve
     from compas_curvefold.io.rhino.write import write_model
+
+    model = design_model(name)
+    curves = []
+    for c in model.curves:
+        points = c.at_lengths(np.linspace(0.0, c.length, 129))
+        if c.closed:
+            points[-1] = points[0]
+        curves.append(interpolate_curve(points, degree=3, closed=c.closed))
+    names = [c.name for c in model.curves]
+    write_model(path, model.surface.to_nurbs(), curves, units=model.units, curve_names=names, as_brep=True)
+
+
+def trial_model(name, folder):
+    """The model of a trial design; the Rhino one goes through a .3dm file."""
+    if name != "rhino-nurbs":
+        return design_model(name)
     from compas_curvefold.pipeline.model import model_from_3dm
 
-    curves = [interpolate_curve(c.at_lengths(np.linspace(0.0, c.length, 129)), degree=3) for c in model.curves]
     path = os.path.join(folder, f"{name}.3dm")
-    write_model(path, model.surface.to_nurbs(), curves, units=model.units, as_brep=True)
+    write_design_3dm(name, path)
     return model_from_3dm(path)
 
 
@@ -75,7 +88,12 @@ def main():
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--designs", default=",".join(DESIGNS))
     parser.add_argument("--schedules", default="fixed,adaptive")
+    parser.add_argument("--write-3dm", default=None, metavar="DIR", help="only write every design as DIR/<name>.3dm")
     args = parser.parse_args()
+    if args.write_3dm:
+        for name in DESIGNS:
+            write_design_3dm(name, os.path.join(args.write_3dm, f"{name}.3dm"))
+        return
     names = args.designs.split(",")
     schedules = [s == "adaptive" for s in args.schedules.split(",")]
     jobs = [(name, adaptive, args.divisions) for name in names for adaptive in schedules]

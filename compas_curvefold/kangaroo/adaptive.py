@@ -30,7 +30,8 @@ change, between iterations).
   and the fidelity deficit (crease offset over target) are compared, and r
   moves by a factor towards the worse one (raising Planarize and lowering
   OnCurve by its square root each), the factor halving (in log) whenever
-  the direction turns, as a bisection; with both met r holds.
+  the direction turns, as a bisection, and staying within a factor
+  :data:`RANGE` of its start; with both met r holds.
 
 :class:`UnfoldingSchedule` (unfolding, :func:`~compas_curvefold.kangaroo.unfold.unfold`)
 watches drift, overlapping flat faces and out-of-plane motion: drift that
@@ -47,6 +48,10 @@ from compas_curvefold.metrics.measures import flat_overlaps
 
 CALIBRATION = 26.0
 """Factor of the initial ratio: the reference case (hypar-arcs) at 32 divisions gets Kangaroo's hand-tuned 1500."""
+
+
+RANGE = 1000.0
+"""How far the balance may move the Planarize / OnCurve ratio from its start, either way (a factor)."""
 
 
 class GenerationSchedule:
@@ -98,11 +103,13 @@ class GenerationSchedule:
         self.on_curve, self.equal_length = on_curve, equal_length
         self.mean_strength = float(mean_strength)
         self.ratio, self.ramp_iterations = float(ratio), int(ramp_iterations)
+        self.bounds = (self.ratio / RANGE, self.ratio * RANGE)
         self.targets, self.baseline, self.diagonal = dict(targets), float(baseline_planarity), float(diagonal)
         self.design = design
         self.window, self.collapse = int(window), collapse
         self.clock = 0.0  # ramp progress in iterations, sliding back while segments collapse
         self.held, self.next_hold = False, 0
+        self.floor = None  # 1.2 x the crease deviation the untouched mesh's chords already have
         self.step, self.direction, self.next_check = 4.0, 0, self.window
         self.log = []
 
@@ -131,6 +138,8 @@ class GenerationSchedule:
 
     def observe(self, iteration, figures, x):
         """Adjust the strengths from the figures recorded at ``iteration`` and positions ``x`` (a control hook)."""
+        if self.floor is None:  # the first call: the untouched mesh
+            self.floor = 1.2 * self.deviation(x)
         if self.collapse is None:
             self.collapse = 0.5 * self.skew(x)
         self.held = self.skew(x) < self.collapse
@@ -145,7 +154,7 @@ class GenerationSchedule:
         ramping = self.clock < self.ramp_iterations
         gain = self.baseline / max(figures["planarity_max"], 1e-300)
         developability = max(self.targets["gain"] / gain, figures["angle_defect_max"] / self.targets["angle_defect"])
-        fidelity = self.deviation(x) / self.targets["deviation"]
+        fidelity = self.deviation(x) / max(self.targets["deviation"], self.floor)
         if fidelity > 1.0 and (ramping or fidelity >= developability):
             direction = -1
         elif developability > 1.0 and not ramping:
@@ -155,7 +164,7 @@ class GenerationSchedule:
         if direction == -self.direction:
             self.step = np.sqrt(self.step)
         self.direction = direction
-        self.ratio *= self.step**direction
+        self.ratio = float(np.clip(self.ratio * self.step**direction, *self.bounds))
         self.log.append((iteration, "ratio", self.ratio))
 
 

@@ -304,5 +304,5 @@ def adaptive_schedule(mesh, curves, goal_list, settings, given, ramp_length):
         baseline,
         diagonal,
         [c.points for c in curves],
-        window=max(int(settings.iterations) // 40, 1),
+        window=max(int(settings.iterations) // 40, 25),
     )

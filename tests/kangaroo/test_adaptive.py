@@ -85,6 +85,7 @@ def test_a_collapsing_quad_slides_the_ramp_back_and_raises_equal_length(schedule
     made, mesh = schedule
     x = mesh.vertices
     made.observe(1, figures(gain=1.0), x)
+    made.next_check = 10**9  # the guard alone, no balancing
     for i in range(10):
         made.strength(i)
     clock, ratio, equal = made.clock, made.ratio, made.equal_length.strength

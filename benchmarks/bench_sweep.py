@@ -1,0 +1,46 @@
+"""Time a strength sweep on Dask (a LocalCluster of worker processes) against the same sweep run serially.
+
+Both sweeps run in the same process on the same runs, one after the other,
+so the figure that matters is the ratio; the rows must come out identical.
+The Dask time includes starting and stopping the cluster.
+
+    python benchmarks/bench_sweep.py [--runs 8] [--divisions 16] [--workers 2]
+"""
+
+import argparse
+import os
+
+from compas_curvefold.pipeline.cases import case_model
+from compas_curvefold.pipeline.sweep import random_runs
+from compas_curvefold.pipeline.sweep import sweep
+
+
+def same_rows(a, b):
+    """True when two sweeps ranked the same runs with the same figures (their seconds aside)."""
+
+    def key(rows):
+        return [(r.run, r.params, {k: v for k, v in r.figures.items() if k != "seconds"}, r.error) for r in rows]
+
+    return key(a.rows) == key(b.rows)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=8, help="random runs besides the defaults")
+    parser.add_argument("--divisions", type=int, default=16)
+    parser.add_argument("--workers", type=int, default=os.cpu_count())
+    parser.add_argument("--case", default="hypar-arcs")
+    args = parser.parse_args()
+    model = case_model(args.case)
+    runs = random_runs({}, args.runs, seed=0)
+    serial = sweep(model, runs, divisions=args.divisions, serial=True)
+    distributed = sweep(model, runs, divisions=args.divisions, workers=args.workers)
+    print(f"{len(runs)} runs of {args.case} at {args.divisions} divisions on {os.cpu_count()} cores")
+    print(f"  serial                       {serial.seconds:7.1f} s")
+    print(f"  Dask LocalCluster, {args.workers} workers {distributed.seconds:7.1f} s")
+    print(f"  speed-up                     {serial.seconds / distributed.seconds:7.2f} x")
+    print(f"  rows identical               {same_rows(serial, distributed)}")
+
+
+if __name__ == "__main__":
+    main()
