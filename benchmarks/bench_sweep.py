@@ -2,9 +2,11 @@
 
 Both sweeps run in the same process on the same runs, one after the other,
 so the figure that matters is the ratio; the rows must come out identical.
-The Dask time includes starting and stopping the cluster.
+The Dask time includes starting and stopping the cluster.  The runs draw
+Planarize and OnCurve at random (the unfolding's strengths fixed, so that
+run lengths stay comparable and no single run is the critical path).
 
-    python benchmarks/bench_sweep.py [--runs 8] [--divisions 16] [--workers 2]
+    python benchmarks/bench_sweep.py [--runs 11] [--divisions 16] [--workers 2]
 """
 
 import argparse
@@ -26,16 +28,18 @@ def same_rows(a, b):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=8, help="random runs besides the defaults")
+    parser.add_argument("--runs", type=int, default=11, help="random runs besides the defaults")
     parser.add_argument("--divisions", type=int, default=16)
     parser.add_argument("--workers", type=int, default=os.cpu_count())
     parser.add_argument("--case", default="hypar-arcs")
     args = parser.parse_args()
     model = case_model(args.case)
-    runs = random_runs({}, args.runs, seed=0)
+    runs = random_runs({"planarize": (300.0, 10000.0), "on_curve": (1.0, 5.0)}, args.runs, seed=0)
     serial = sweep(model, runs, divisions=args.divisions, serial=True)
     distributed = sweep(model, runs, divisions=args.divisions, workers=args.workers)
     print(f"{len(runs)} runs of {args.case} at {args.divisions} divisions on {os.cpu_count()} cores")
+    times = [row.figures.get("seconds", 0.0) for row in serial.rows]
+    print(f"  runs: {sum(times):.1f} s in all, the longest {max(times):.1f} s (no schedule beats it)")
     print(f"  serial                       {serial.seconds:7.1f} s")
     print(f"  Dask LocalCluster, {args.workers} workers {distributed.seconds:7.1f} s")
     print(f"  speed-up                     {serial.seconds / distributed.seconds:7.2f} x")
