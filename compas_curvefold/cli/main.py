@@ -13,6 +13,8 @@ from compas_curvefold.cli.check import _check
 from compas_curvefold.cli.run import _demo
 from compas_curvefold.cli.run import _printer
 from compas_curvefold.cli.run import _run
+from compas_curvefold.cli.sweep import _sweep
+from compas_curvefold.cli.sweep import add_parser as add_sweep_parser
 from compas_curvefold.cli.validate import _validate
 from compas_curvefold.errors import InputError
 from compas_curvefold.pipeline.defaults import DEFAULT_MODE
@@ -138,6 +140,7 @@ def _build_parser():
     serve.add_argument("--host", default="127.0.0.1", help="address to listen on")
     serve.add_argument("--port", type=int, default=5000, help="port to listen on")
     commands.add_parser("cases", help="list the built-in cases")
+    add_sweep_parser(commands, _whole_number)
     return parser
 
 
@@ -155,6 +158,8 @@ def main(argv=None):
             return _cases()
         if args.command == "check":
             return _check(args)
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "serve":
             from compas_curvefold.grasshopper.hops.server import serve
 

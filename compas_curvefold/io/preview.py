@@ -284,3 +284,36 @@ def _headline(result):
         if report.get(key) is not None:
             parts.append(f"{text} {report[key]:.2e}{unit}")
     return "; ".join(parts)
+
+
+def thumbnail_png(result, dpi=40):
+    """A small PNG of a result, the folded model beside its flat pattern (a sweep gallery's thumbnail).
+
+    Parameters
+    ----------
+    result : FoldResult
+    dpi : int
+        Resolution of the 6 x 3 inch figure (240 x 120 pixels at 40 dpi).
+
+    Returns
+    -------
+    bytes
+        The PNG file's content.
+    """
+    import io
+
+    figure = Figure(figsize=(6, 3), dpi=dpi)
+    FigureCanvasAgg(figure)
+    runs = crease_runs(result)
+    folded = figure.add_subplot(1, 2, 1, projection="3d")
+    _folded_panel(folded, result, runs)
+    pattern = figure.add_subplot(1, 2, 2)
+    _pattern_panel(pattern, result, runs)
+    for axes in (folded, pattern):
+        axes.set_title("")
+        axes.set_axis_off()
+        if axes.get_legend() is not None:
+            axes.get_legend().remove()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi)
+    return buffer.getvalue()
