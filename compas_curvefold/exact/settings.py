@@ -121,7 +121,7 @@ class ExactSettings:
     folded_surface: float = 1.0
     folded_fold_min: float = 5.0
     folded_objective_tol: float = 1e-5
-    folded_gain: float = 3.0
+    folded_gain: float = 10.0
     folded_below: float = 2.0
     fold_max: float = 120.0
     convexity: float = 0.05

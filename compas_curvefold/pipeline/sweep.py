@@ -31,7 +31,6 @@ from typing import Optional
 import numpy as np
 
 from compas_curvefold.errors import InputError
-from compas_curvefold.geometry.nurbs import _bbox_diagonal
 from compas_curvefold.kangaroo.develop import DevelopSettings
 from compas_curvefold.kangaroo.unfold import UnfoldSettings
 from compas_curvefold.metrics.limits import check_limits
@@ -86,18 +85,16 @@ def flat_sheet_fidelity(result):
     Parameters
     ----------
     result : FoldResult
-        With ``report["crease_deviation_rms"]``.
+        With ``report["fidelity_gain_rms"]`` (the harness's: the flat sheet's rms crease
+        deviation over the result's, each crease against its own design curve).
 
     Returns
     -------
     float
         The ratio (dimensionless); above 1 the fold is worth it.
     """
-    points = np.concatenate([np.asarray(c, dtype=float) for c in result.design_curves])
-    centred = points - points.mean(axis=0)
-    normal = np.linalg.svd(centred, full_matrices=False)[2][-1]
-    flat_rms = float(np.sqrt(np.mean((centred @ normal) ** 2))) / _bbox_diagonal(points)
-    return flat_rms / max(float(result.report["crease_deviation_rms"]), 1e-300)
+    gain = result.report.get("fidelity_gain_rms")
+    return 0.0 if gain is None else float(gain)
 
 
 def _value(name, text):
