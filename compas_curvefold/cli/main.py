@@ -5,7 +5,9 @@ Exit codes: 0 success, 1 validation failed, 2 bad input (one line
 """
 
 import argparse
+import signal
 import sys
+import threading
 
 from compas_curvefold import __version__
 from compas_curvefold.cli.cases import _cases
@@ -15,6 +17,10 @@ from compas_curvefold.cli.run import _run
 from compas_curvefold.cli.validate import _validate
 from compas_curvefold.errors import InputError
 from compas_curvefold.pipeline.cases import REFERENCE
+from compas_curvefold.pipeline.fold import WorkBudget
+
+BUDGET = WorkBudget()
+"""The default work budget, whose caps the options name."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -24,16 +30,20 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message}; see 'curvefold {self.prog.split()[-1]} --help'")
 
 
-def _whole_number(least, example):
-    """An argparse type: a whole number >= ``least``."""
+def _whole_number(least, example, most=None, why=""):
+    """An argparse type: a whole number in [``least``, ``most``]; ``why`` says what a larger one would cost."""
 
     def convert(text):
+        if len(text) > 40:
+            raise argparse.ArgumentTypeError(f"{text[:20]}... is not a number of a sensible size; give e.g. {example}")
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{text!r} is not a whole number; give e.g. {example}") from None
         if value < least:
             raise argparse.ArgumentTypeError(f"{value} is too small; give at least {least}")
+        if most is not None and value > most:
+            raise argparse.ArgumentTypeError(f"{value} is too large ({why}); give at most {most}")
         return value
 
     return convert
@@ -77,9 +87,26 @@ def _build_parser():
         p.add_argument(
             "--mode", default="exact", help="exact (exactly developable, default) or kangaroo (the paper's goals)"
         )
-        p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
         p.add_argument(
-            "--iterations", type=_whole_number(1, 2000), default=None, help="generation iterations (kangaroo mode)"
+            "--divisions",
+            type=_whole_number(2, 32, BUDGET.max_divisions, "finer than any fabrication tolerance"),
+            default=32,
+            help=f"segments along every crease (2 to {BUDGET.max_divisions})",
+        )
+        p.add_argument(
+            "--iterations",
+            type=_whole_number(1, 2000, BUDGET.max_iterations, "the solve would run for hours"),
+            default=None,
+            help="generation iterations (kangaroo mode)",
+        )
+        p.add_argument(
+            "--max-memory",
+            type=_whole_number(64, 2048),
+            default=int(BUDGET.max_memory_mb),
+            help="refuse a solve estimated to need more memory than this, MiB (default %(default)s)",
+        )
+        p.add_argument(
+            "--force", action="store_true", help="write into an --out that holds other files (they are kept)"
         )
         p.add_argument("--scale", type=_scale, default=1.0, help="model scale of the drawings, e.g. 1:20 (default 1:1)")
         p.add_argument(
@@ -99,14 +126,24 @@ def _build_parser():
     validate.add_argument("fold", help="path to pattern.fold")
     serve = commands.add_parser("serve", help="Hops server for Grasshopper / Rhino.Compute")
     serve.add_argument("--host", default="127.0.0.1")
-    serve.add_argument("--port", type=int, default=5000)
+    serve.add_argument("--port", type=_whole_number(1, 5000, 65535, "TCP ports end at 65535"), default=5000)
     commands.add_parser("cases", help="list the built-in cases")
     return parser
+
+
+class _Terminated(Exception):
+    """SIGTERM, raised in the main thread so that staging folders and locks are removed on the way out."""
+
+
+def _terminate(signum, frame):
+    raise _Terminated()
 
 
 def main(argv=None):
     """Entry point of the ``curvefold`` command; returns the exit code."""
     parser = _build_parser()
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     try:
         args = parser.parse_args(argv)
         if args.command is None:
@@ -126,8 +163,11 @@ def main(argv=None):
     except InputError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("error: interrupted; nothing more was written", file=sys.stderr)
+    except (KeyboardInterrupt, _Terminated):
+        print("error: interrupted; nothing was written", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("error: out of memory; give fewer divisions or a smaller model", file=sys.stderr)
         return 2
 
 

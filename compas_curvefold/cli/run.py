@@ -56,34 +56,45 @@ def print_table(report, out=None):
         print(f"  {label:<{width}}  {text}", file=out)
 
 
-def _solve_and_write(model, args, say):
-    from compas_curvefold.io.outputs import check_output_dir
+def _solve_and_write(model, args, say, inputs=()):
+    """Fold a model into ``--out`` (checked and locked before the solve); 0 when every limit is met, else 1."""
+    from compas_curvefold.io.outputs import OutputFolder
     from compas_curvefold.io.outputs import default_writers
     from compas_curvefold.io.outputs import sheet_writers
-    from compas_curvefold.io.outputs import write_outputs
     from compas_curvefold.kangaroo.develop import DevelopSettings
     from compas_curvefold.metrics.limits import check_limits
+    from compas_curvefold.pipeline.fold import WorkBudget
     from compas_curvefold.pipeline.fold import fold
 
     out = args.out or os.path.join(os.getcwd(), f"curvefold-{model.name}")
-    check_output_dir(out)
     settings = DevelopSettings() if args.iterations is None else DevelopSettings(iterations=args.iterations)
-    say(f"{len(model.curves)} creases, {args.divisions} divisions, mode {args.mode}")
-    clock = time.perf_counter()
-    result = fold(model, divisions=args.divisions, mode=args.mode, develop_settings=settings, progress=_progress(say))
-    result.report["scale"] = args.scale
-    writers = default_writers()
-    if args.sheet is not None:
-        writers.update(sheet_writers(result, args.sheet, args.scale))
-        say(f"split onto {result.report['sheets']['sheets']} sheet(s) of {args.sheet[0]:g} x {args.sheet[1]:g} mm")
-    written = write_outputs(result, out, writers)
+    budget = WorkBudget(max_memory_mb=args.max_memory)
+    with OutputFolder(out, inputs=inputs, force=args.force) as target:
+        say(f"{len(model.curves)} creases, {args.divisions} divisions, mode {args.mode}")
+        clock = time.perf_counter()
+        result = fold(
+            model,
+            divisions=args.divisions,
+            mode=args.mode,
+            develop_settings=settings,
+            progress=_progress(say),
+            budget=budget,
+        )
+        result.report["scale"] = args.scale
+        writers = default_writers()
+        if args.sheet is not None:
+            writers.update(sheet_writers(result, args.sheet, args.scale))
+            say(f"split onto {result.report['sheets']['sheets']} sheet(s) of {args.sheet[0]:g} x {args.sheet[1]:g} mm")
+        written = target.commit(result, writers)
     say(f"done in {time.perf_counter() - clock:.1f} s; wrote {len(written)} files to {out}")
     print_table(result.report)
     print_crease_moves(result.report)
     failures = check_limits(result.report, result.report["mode"])
     for line in failures:
         print(f"  limit not met: {line}")
-    return 0
+    if failures:
+        print(f"limits failed: {', '.join(line.split()[0] for line in failures)}")
+    return 1 if failures else 0
 
 
 def _demo(args, say):
@@ -101,4 +112,4 @@ def _run(args, say):
     say(f"read {args.input}:")
     for line in model.found:
         say(f"  {line}")
-    return _solve_and_write(model, args, say)
+    return _solve_and_write(model, args, say, inputs=[args.input])

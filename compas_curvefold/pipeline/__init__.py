@@ -10,6 +10,8 @@ from compas_curvefold.pipeline.cases import case_model
 from compas_curvefold.pipeline.cases import case_path
 from compas_curvefold.pipeline.fold import MODES
 from compas_curvefold.pipeline.fold import FoldResult
+from compas_curvefold.pipeline.fold import WorkBudget
+from compas_curvefold.pipeline.fold import check_budget
 from compas_curvefold.pipeline.fold import fold
 from compas_curvefold.pipeline.fold import fold_result
 from compas_curvefold.pipeline.model import Model
@@ -29,6 +31,8 @@ __all__ = [
     "MODES",
     "fold_result",
     "fold",
+    "WorkBudget",
+    "check_budget",
     "Model",
     "model_from_pattern",
     "model_from_3dm",

@@ -90,6 +90,82 @@ class FoldResult:
         return float(np.linalg.norm(self.folded.max(axis=0) - self.folded.min(axis=0)))
 
 
+@dataclass(frozen=True)
+class WorkBudget:
+    """The most work :func:`fold` takes on, checked before any of it starts.
+
+    Attributes
+    ----------
+    max_divisions : int
+        Segments along a crease; finer is below any fabrication tolerance and only costs memory.
+    max_iterations : int
+        Iterations of any one solve (kangaroo generation or unfolding, exact levels).
+    max_work : float
+        Mesh vertices x solver iterations, all solves together (about 2 microseconds each).
+    max_memory_mb : float
+        Estimated peak memory of the solve, MiB (:data:`BYTES_PER_VERTEX` per mesh vertex).
+    """
+
+    max_divisions: int = 4096
+    max_iterations: int = 1_000_000
+    max_work: float = 1e9
+    max_memory_mb: float = 2048.0
+
+
+BYTES_PER_VERTEX = 20_000
+"""Peak memory per strip-mesh vertex, bytes (measured: the exact solve at 28,679 vertices peaks at ~555 MB)."""
+
+
+def check_budget(curves, divisions, iterations, budget=None):
+    """Refuse, before any work, a solve larger than a budget; the reason and the fix in the error.
+
+    Parameters
+    ----------
+    curves : int
+        Number of crease curves.
+    divisions : int
+        Segments along every crease.
+    iterations : int
+        Solver iterations at most, all solves together.
+    budget : WorkBudget, optional
+
+    Returns
+    -------
+    dict
+        ``vertices``, ``work`` (vertex-iterations) and ``memory_mb`` (MiB), the estimates.
+
+    Raises
+    ------
+    InputError
+        When divisions, iterations, work or memory exceed the budget.
+    """
+    budget = budget or WorkBudget()
+    if int(divisions) > budget.max_divisions:
+        raise InputError(
+            f"{divisions} divisions is more than the {budget.max_divisions} allowed (finer than any fabrication "
+            f"tolerance, and memory grows with it); give at most {budget.max_divisions}"
+        )
+    if int(iterations) > budget.max_iterations:
+        raise InputError(
+            f"{iterations} iterations is more than the {budget.max_iterations} allowed (the solve would run for "
+            f"hours); give at most {budget.max_iterations}"
+        )
+    vertices = int(curves) * (int(divisions) + 1)
+    work = float(vertices) * float(iterations)
+    memory_mb = vertices * BYTES_PER_VERTEX / 2**20
+    if memory_mb > budget.max_memory_mb:
+        raise InputError(
+            f"{curves} creases x {divisions} divisions ({vertices} vertices) would need about {memory_mb:.0f} MiB, "
+            f"more than the budget of {budget.max_memory_mb:.0f} MiB; give fewer divisions or a larger memory budget"
+        )
+    if work > budget.max_work:
+        raise InputError(
+            f"{vertices} vertices x {iterations} iterations is {work:.2g} vertex-iterations, more than the budget of "
+            f"{budget.max_work:.2g} (hours of solving); give fewer divisions or iterations"
+        )
+    return {"vertices": vertices, "work": work, "memory_mb": memory_mb}
+
+
 MODES = ("kangaroo", "exact")
 """Solve modes :func:`fold` offers."""
 DEFAULT_MODE = "exact"
@@ -167,6 +243,7 @@ def fold(
     unfold_settings=None,
     progress=None,
     exact_settings=None,
+    budget=None,
 ):
     """Run the pipeline on a model.
 
@@ -184,6 +261,8 @@ def fold(
     progress : callable, optional
         ``progress(stage, i, total)`` while a stage works.
     exact_settings : ExactSettings, optional
+    budget : WorkBudget, optional
+        The most work taken on (:func:`check_budget`, before anything starts).
 
     Returns
     -------
@@ -194,12 +273,18 @@ def fold(
         raise InputError(f"unknown mode {mode!r}; use one of {', '.join(MODES)}")
     develop_settings = develop_settings or DevelopSettings()
     unfold_settings = unfold_settings or UnfoldSettings()
+    exact_settings = exact_settings or ExactSettings()
+    if mode == "exact":
+        iterations = int(exact_settings.max_iterations)
+    else:
+        iterations = int(develop_settings.iterations) + int(unfold_settings.max_iterations)
+    check_budget(len(model.curves), divisions, iterations, budget)
     clock = time.perf_counter()
     curves = prepare_creases(model.curves)
     untouched = strip_mesh(curves, divisions)
     tell = progress or (lambda stage, i, total: None)
     if mode == "exact":
-        stages = _exact_stages(untouched, curves, model.surface, exact_settings or ExactSettings(), tell)
+        stages = _exact_stages(untouched, curves, model.surface, exact_settings, tell)
     else:
         stages = _kangaroo_stages(untouched, curves, develop_settings, unfold_settings, tell)
     folded, flat, figures, settings, history = stages

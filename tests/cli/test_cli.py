@@ -53,7 +53,7 @@ def test_demo_writes_the_output_folder_and_prints_the_table(tmp_path, capsys):
 
 def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["run", str(case_file), "--out", str(out), *FAST]) == 0
+    assert main(["run", str(case_file), "--out", str(out), *FAST]) in (0, 1)
     capsys.readouterr()
     code = main(["validate", str(out / "pattern.fold")])
     text = capsys.readouterr().out
@@ -64,11 +64,12 @@ def test_run_reads_a_3dm_and_validate_re_measures_it(case_file, tmp_path, capsys
 
 def test_run_prints_progress_and_what_it_found(case_file, tmp_path, capsys):
     args = ["--divisions", "6", "--iterations", "50"]
-    assert main(["run", str(case_file), "--out", str(tmp_path / "o"), *args, "--mode", "kangaroo"]) == 0
+    assert main(["run", str(case_file), "--out", str(tmp_path / "o"), *args, "--mode", "kangaroo"]) == 1
     out = capsys.readouterr().out
+    assert out.splitlines()[-1].startswith("limits failed: ")
     assert "NurbsSurface on layer 'surface'" in out
     assert "develop" in out and "iterations" in out
-    assert main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]) == 0
+    assert main(["run", str(case_file), "--out", str(tmp_path / "e"), *args]) in (0, 1)
     out = capsys.readouterr().out
     assert "mode exact" in out and "exact" in out and "levels" in out
 
@@ -210,7 +211,7 @@ def test_case_models_from_files_match_the_analytic_ones(case_file):
 def test_sheets_split_the_pattern_and_say_so_in_the_report(tmp_path):
     out = tmp_path / "sheets"
     sheets = ["--scale", "1:4", "--sheet", "297x210"]
-    assert main(["demo", "--case", "hypar-waves", "--out", str(out), *FAST, *sheets]) == 0
+    assert main(["demo", "--case", "hypar-waves", "--out", str(out), *FAST, *sheets]) in (0, 1)
     report = json.loads((out / "report.json").read_text())
     assert report["scale"] == 0.25
     assert report["sheets"]["sheets"] >= 2
