@@ -22,6 +22,7 @@ from compas_curvefold.geometry.pattern import parallel_waves
 from compas_curvefold.geometry.surfaces import HyparSurface
 from compas_curvefold.grasshopper.exchange import target_surface
 from compas_curvefold.io.fold import read_fold
+from compas_curvefold.io.outputs import MANIFEST
 from compas_curvefold.io.outputs import default_writers
 from compas_curvefold.io.rhino.convert import curve_to_rhino
 from compas_curvefold.io.rhino.convert import surface_to_rhino
@@ -260,7 +261,7 @@ def test_export_writes_the_output_folder(gh, chain, tmp_path):
     assert run.component.errors() == []
     names = sorted(Path(p).name for p in run["files"])
     assert names == sorted(default_writers())
-    assert sorted(p.name for p in out.iterdir()) == names
+    assert sorted(p.name for p in out.iterdir()) == sorted([*names, MANIFEST])
     assert "data:image/png;base64," in (out / "report.html").read_text()
     back = read_fold(out / "pattern.fold")
     assert np.allclose(back.folded, np.array(folded.to_vertices_and_faces()[0]), atol=1e-12)
@@ -283,6 +284,21 @@ def test_export_writes_only_the_formats_asked_for(gh, chain, tmp_path):
     bad = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "c"), formats=["stl"], write=True)
     assert bad["files"] == [] and "unknown format stl" in bad.component.errors()[0]
     assert not (tmp_path / "c").exists()
+
+
+def test_export_refuses_a_folder_holding_a_users_file_and_leaves_it(gh, chain, tmp_path):
+    folded, flat = chain["CF_DevelopableStrips"]["folded"], chain["CF_Unfold"]["flat"]
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "plan.txt").write_text("keep")
+    run = gh.run("CF_Export", folded=folded, flat=flat, folder=str(out), formats=["fold"], write=True)
+    assert run["files"] == [] and "did not write (plan.txt)" in run.component.errors()[0]
+    assert sorted(p.name for p in out.iterdir()) == ["plan.txt"] and (out / "plan.txt").read_text() == "keep"
+    again = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "a"), formats=["fold"], write=True)
+    assert again.component.errors() == [] and [Path(p).name for p in again["files"]] == ["pattern.fold"]
+    rewritten = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "a"), formats=["svg"], write=True)
+    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == sorted([MANIFEST, "pattern.svg"])
+    assert rewritten.component.errors() == []
 
 
 # --------------------------------------------------------------------------- other inputs
