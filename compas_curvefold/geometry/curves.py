@@ -179,14 +179,12 @@ class CurveSet:
 
 def _distance_matrix(curves, samples=64):
     """Symmetric mean distance between curves, sampled at ``samples`` points each."""
-    pts = [c.at_lengths(np.linspace(0.0, c.length, samples)) for c in curves]
-    trees = [cKDTree(c.points) for c in curves]
+    pts = np.concatenate([c.at_lengths(np.linspace(0.0, c.length, samples)) for c in curves])
     k = len(curves)
     d = np.zeros((k, k))
-    for i in range(k):
-        for j in range(k):
-            if i != j:
-                d[i, j] = trees[j].query(pts[i])[0].mean()
+    for j, c in enumerate(curves):
+        d[:, j] = cKDTree(c.points).query(pts)[0].reshape(k, samples).mean(axis=1)
+    np.fill_diagonal(d, 0.0)
     return 0.5 * (d + d.T)
 
 
@@ -246,14 +244,65 @@ def polyline_gap(a, b):
     return float(segment_distances(a[sa], a[sa + 1], b[sb], b[sb + 1]).min())
 
 
+def _densified(points, step):
+    """A polyline (k, 3) without repeated points, its segments split to at most about ``step`` long."""
+    lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    points, lengths = points[np.append(True, lengths > 0)], lengths[lengths > 0]
+    pieces = np.maximum(np.ceil(lengths / step).astype(int), 1)
+    segment = np.repeat(np.arange(len(lengths)), pieces)
+    fraction = (np.arange(len(segment)) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(pieces, pieces)
+    inner = points[segment] + fraction[:, None] * (points[segment + 1] - points[segment])
+    return np.vstack([inner, points[-1:]])
+
+
+def _close_segments(curves, tol):
+    """Pairs of segments (of any curves) that come within ``tol`` and are not neighbours on one curve.
+
+    One kd-tree over the segments' midpoints finds the candidate pairs (midpoints
+    within the longest segment + ``tol``), so the work is O(n log n) in the number of
+    vertices plus the candidates, never every pair of curves or segments.
+
+    Returns
+    -------
+    (m, 2) int
+        Global segment indices (segment s of curve c is ``offsets[c] + s``), ``i < j``.
+    owner : (s,) int
+        The curve of each global segment.
+    """
+    lengths = np.concatenate([np.linalg.norm(np.diff(c.points, axis=0), axis=1) for c in curves])
+    step = max(float(np.median(lengths[lengths > 0])), sum(c.length for c in curves) / 2**16)
+    polylines = [_densified(c.points, step) for c in curves]
+    starts = np.concatenate([p[:-1] for p in polylines])
+    ends = np.concatenate([p[1:] for p in polylines])
+    counts = np.array([len(p) - 1 for p in polylines])
+    owner = np.repeat(np.arange(len(curves)), counts)
+    local = np.arange(len(owner)) - np.repeat(np.cumsum(counts) - counts, counts)
+    longest = float(np.linalg.norm(ends - starts, axis=1).max())
+    pairs = cKDTree(0.5 * (starts + ends)).query_pairs(longest + tol, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    gap = np.abs(local[i] - local[j])
+    ring = np.array([c.closed for c in curves])[owner[i]] & (gap == counts[owner[i]] - 1)
+    neighbours = (owner[i] == owner[j]) & ((gap <= 1) | ring)
+    pairs = pairs[~neighbours]
+    near = segment_distances(starts[pairs[:, 0]], ends[pairs[:, 0]], starts[pairs[:, 1]], ends[pairs[:, 1]]) <= tol
+    return pairs[near], owner
+
+
 def _check_crossings(curves, diagonal):
-    """Raise InputError when two creases touch or cross (closer than 1e-6 of the diagonal)."""
-    tol = 1e-6 * diagonal
-    for i in range(len(curves)):
-        for j in range(i + 1, len(curves)):
-            if polyline_gap(curves[i].points, curves[j].points) <= tol:
-                a, b = curves[i].name or f"#{i}", curves[j].name or f"#{j}"
-                raise InputError(f"creases {a} and {b} cross or touch; creases must not meet, redraw them side by side")
+    """Raise InputError when two creases touch or cross, or one crosses itself (closer than 1e-6 of the diagonal).
+
+    A figure-eight or a hairpin folded back onto itself is a self-crossing crease.
+    """
+    close, owner = _close_segments(curves, 1e-6 * diagonal)
+    if len(close) == 0:
+        return
+    a, b = (int(owner[k]) for k in close[0])
+    name_a, name_b = curves[a].name or f"#{a}", curves[b].name or f"#{b}"
+    if a == b:
+        raise InputError(
+            f"crease {name_a} crosses or touches itself (a figure-eight or hairpin); redraw it as a simple curve"
+        )
+    raise InputError(f"creases {name_a} and {name_b} cross or touch; creases must not meet, redraw them side by side")
 
 
 def prepare_creases(curves):
@@ -276,7 +325,7 @@ def prepare_creases(curves):
     ------
     InputError
         Fewer than two curves, zero-length curves, a mix of open and closed
-        curves, or curves that cross.
+        curves, curves that cross, or a curve that crosses itself.
     """
     if len(curves) < 2:
         raise InputError(f"found {len(curves)} crease curve(s); at least two are needed to span a sheet")

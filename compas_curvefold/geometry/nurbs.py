@@ -193,6 +193,7 @@ class NurbsCurve:
         self._knots = knots
         self._spline = BSpline(_full_knots(knots), _homogeneous(control_points, weights), self._degree)
         self._size = _bbox_diagonal(control_points)
+        self._magnitude = float(np.abs(control_points).max(initial=0.0))
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -240,7 +241,10 @@ class NurbsCurve:
         Parameters
         ----------
         max_deviation : float, optional
-            Model units; default 1e-7 x the control polygon's bounding-box diagonal.
+            Model units; default 1e-7 x the control polygon's bounding-box diagonal.  Never below
+        :data:`ROUNDING` x the largest coordinate (what doubles resolve there), and the
+        halving stops at :data:`MAX_POLYLINE_SEGMENTS` segments, so a model far from the
+        origin costs no more than one near it.
         min_points : int
 
         Returns
@@ -249,6 +253,7 @@ class NurbsCurve:
             Starts at ``domain[0]`` and ends at ``domain[1]``.
         """
         tolerance = 0.9 * (1e-7 * self._size if max_deviation is None else float(max_deviation))
+        tolerance = max(tolerance, ROUNDING * self._magnitude)
         breaks = _breakpoints(self._knots, self.domain)
         per_span = max(4, -(-(int(min_points) - 1) // (len(breaks) - 1)))
         fractions = np.linspace(0.0, 1.0, per_span + 1)[:-1]
@@ -257,7 +262,7 @@ class NurbsCurve:
         good = np.zeros(len(a), dtype=bool)
         for _ in range(60):
             todo = np.flatnonzero(~good)
-            if todo.size == 0:
+            if todo.size == 0 or len(a) + todo.size > MAX_POLYLINE_SEGMENTS:
                 break
             good[todo] = self._chord_deviation(a[todo], b[todo]) <= tolerance
             a, b, good = _split_segments(a, b, good)
@@ -315,6 +320,13 @@ class NurbsCurve:
         t = (0.5 * (a + b))[:, None] + half[:, None] * _GAUSS_X
         speed = np.linalg.norm(self.derivatives(t.ravel(), order=1)[1], axis=1).reshape(t.shape)
         return half * (speed @ _GAUSS_W)
+
+
+ROUNDING = 64 * np.finfo(float).eps
+"""Chord deviations below this fraction of the largest coordinate are rounding, not geometry."""
+
+MAX_POLYLINE_SEGMENTS = 2**16
+"""Most segments of a curve's dense polyline (a few thousand suffice on any drawn crease)."""
 
 
 def _split_segments(a: np.ndarray, b: np.ndarray, good: np.ndarray):

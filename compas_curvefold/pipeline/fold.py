@@ -96,6 +96,8 @@ class WorkBudget:
 
     Attributes
     ----------
+    max_curves : int
+        Crease curves (ordering them compares every pair).
     max_divisions : int
         Segments along a crease; finer is below any fabrication tolerance and only costs memory.
     max_iterations : int
@@ -106,6 +108,7 @@ class WorkBudget:
         Estimated peak memory of the solve, MiB (:data:`BYTES_PER_VERTEX` per mesh vertex).
     """
 
+    max_curves: int = 256
     max_divisions: int = 4096
     max_iterations: int = 1_000_000
     max_work: float = 1e9
@@ -137,25 +140,56 @@ def check_budget(curves, divisions, iterations, budget=None):
     Raises
     ------
     InputError
-        When divisions, iterations, work or memory exceed the budget.
+        When curves, divisions, iterations, work or memory exceed the budget.
     """
     budget = budget or WorkBudget()
+    if int(curves) > budget.max_curves:
+        raise InputError(
+            f"{curves} crease curves is more than the {budget.max_curves} allowed (ordering them compares every "
+            f"pair); fold the design in parts of at most {budget.max_curves} creases"
+        )
     if int(divisions) > budget.max_divisions:
         raise InputError(
             f"{divisions} divisions is more than the {budget.max_divisions} allowed (finer than any fabrication "
             f"tolerance, and memory grows with it); give at most {budget.max_divisions}"
         )
+    vertices = int(curves) * (int(divisions) + 1)
+    return check_work(vertices, iterations, budget)
+
+
+def check_work(vertices, iterations, budget=None):
+    """Refuse, before any work, a solve of a mesh whose estimated work or memory exceeds a budget.
+
+    Parameters
+    ----------
+    vertices : int
+        Mesh vertices.
+    iterations : int
+        Solver iterations at most.
+    budget : WorkBudget, optional
+
+    Returns
+    -------
+    dict
+        As :func:`check_budget`.
+
+    Raises
+    ------
+    InputError
+        When iterations, work or memory exceed the budget.
+    """
+    budget = budget or WorkBudget()
     if int(iterations) > budget.max_iterations:
         raise InputError(
             f"{iterations} iterations is more than the {budget.max_iterations} allowed (the solve would run for "
             f"hours); give at most {budget.max_iterations}"
         )
-    vertices = int(curves) * (int(divisions) + 1)
+    vertices = int(vertices)
     work = float(vertices) * float(iterations)
     memory_mb = vertices * BYTES_PER_VERTEX / 2**20
     if memory_mb > budget.max_memory_mb:
         raise InputError(
-            f"{curves} creases x {divisions} divisions ({vertices} vertices) would need about {memory_mb:.0f} MiB, "
+            f"{vertices} mesh vertices would need about {memory_mb:.0f} MiB, "
             f"more than the budget of {budget.max_memory_mb:.0f} MiB; give fewer divisions or a larger memory budget"
         )
     if work > budget.max_work:

@@ -16,8 +16,14 @@ from compas_curvefold.metrics.measures import corner_angle_sums
 from compas_curvefold.metrics.measures import face_planarity
 from compas_curvefold.pipeline.fold import DEFAULT_MODE
 from compas_curvefold.pipeline.fold import MODES
+from compas_curvefold.pipeline.fold import WorkBudget
+from compas_curvefold.pipeline.fold import check_budget
+from compas_curvefold.pipeline.fold import check_work
 from compas_curvefold.pipeline.fold import fold
 from compas_curvefold.pipeline.model import Model
+
+BUDGET = WorkBudget(max_curves=64, max_divisions=512, max_iterations=100_000, max_work=2e8, max_memory_mb=1024)
+"""The most work one request may ask of a server shared by an office (a CLI run may ask more)."""
 
 _CREASES = Param("Curve", "Creases", "C", "Crease curves on the target surface, any order and orientation.", "list")
 
@@ -99,6 +105,12 @@ def _unfold_settings(max_iterations):
     return UnfoldSettings(max_iterations=int(max_iterations))
 
 
+def _budgeted(curves, divisions, iterations):
+    """The creases, refused with the reason when the request asks more than :data:`BUDGET`."""
+    check_budget(len(curves), divisions, iterations, BUDGET)
+    return curves
+
+
 def _unconverged(report):
     """The warning of a report whose solve did not converge (none when it did)."""
     if report.get("converged") is not False:
@@ -111,9 +123,8 @@ def _unconverged(report):
 def solve_develop(context, Creases, Divisions, Mode, Iterations, Surface):
     """``/curvefold/develop``: the creases' strip mesh folded developable."""
     surface = cv.target_surface(Surface) if Surface is not None else None
-    folded = cv.develop_strips(
-        cv.crease_curves(Creases), Divisions, Mode, _develop_settings(Iterations), surface, context["units"]
-    )
+    curves = _budgeted(cv.crease_curves(Creases), Divisions, Iterations)
+    folded = cv.develop_strips(curves, Divisions, Mode, _develop_settings(Iterations), surface, context["units"])
     strip, attributes, mesh = _strip_outputs(folded)
     rulings = cv.lines_to_rhino(strip.vertices, strip.edges[strip.edge_kind == "ruling"], rhino3dm)
     outputs = {
@@ -127,6 +138,7 @@ def solve_develop(context, Creases, Divisions, Mode, Iterations, Surface):
 
 def solve_unfold(context, Folded, Mode, MaxIterations):
     """``/curvefold/unfold``: the flat pattern of a folded strip mesh."""
+    check_work(len(cv.mesh_arrays(Folded)[0]), MaxIterations, BUDGET)
     folded = _folded_input(Folded, context)
     flat = cv.unfold_strips(folded, Mode, _unfold_settings(MaxIterations))
     result = cv.result_from_strips(folded, flat)
@@ -163,8 +175,17 @@ def solve_validate(context, Folded, Flat, Creases, Mode):
 def solve_pipeline(context, Creases, Divisions, Mode, Iterations, MaxIterations, Surface):
     """``/curvefold/pipeline``: the whole run, as ``pipeline.fold``."""
     surface = cv.target_surface(Surface) if Surface is not None else None
-    model = Model(cv.crease_curves(Creases), surface, context["units"], "hops")
-    result = fold(model, Divisions, Mode, _develop_settings(Iterations), _unfold_settings(MaxIterations))
+    curves = _budgeted(cv.crease_curves(Creases), Divisions, Iterations + MaxIterations)
+    model = Model(curves, surface, context["units"], "hops")
+    result = fold(
+        model,
+        Divisions,
+        Mode,
+        _develop_settings(Iterations),
+        _unfold_settings(MaxIterations),
+        progress=context.get("progress"),
+        budget=BUDGET,
+    )
     mountain, valley, _ = cv.pattern_lines(result, rhino3dm)
     report = dict(result.report)
     failures = check_limits(report, report["mode"])

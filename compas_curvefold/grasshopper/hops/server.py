@@ -24,14 +24,22 @@ sees exactly what it expects; the solve is handled here, without the
 limitations of ghhops-server 1.5.5: inputs on any branch (``{0;0}`` after a
 graft), omitted optional inputs take their defaults, a malformed or
 incomplete request gets HTTP 400 with a JSON error naming the problem (404
-for an unknown component, 500 for a failure of the server itself) and the
-server keeps serving; requests are served concurrently, one thread each;
-nothing is printed per request and the root logger is left alone.
+for an unknown component, 405 for another method, 415 without Content-Type
+application/json, 403 for a Host other than the bound address, 503 when the
+queue is full, 500 for a failure of the server itself) and the server keeps
+serving; every answer is JSON.  Work is bounded for a shared office machine:
+a request may ask at most ``endpoints.BUDGET`` (Divisions, Iterations, their
+product with the vertices, memory), a solve runs at most :data:`SOLVE_SECONDS`,
+:data:`WORKERS` solves run at once with :data:`QUEUE` waiting, at most
+:data:`MAX_CONNECTIONS` connections are open and slow clients time out.
+Nothing is printed per request and the root logger is left alone.
 Geometry is rhino3dm's, so meshes come back with float32 vertices.
 """
 
 import json
 import logging
+import threading
+import time
 from http.server import BaseHTTPRequestHandler
 from http.server import ThreadingHTTPServer
 from urllib.parse import urlsplit
@@ -46,8 +54,31 @@ from compas_curvefold.grasshopper.hops.protocol import ghhops
 LOG = logging.getLogger(__name__)
 
 
-MAX_BODY = 64 * 2**20
+MAX_BODY = 16 * 2**20
 """Largest request body accepted, bytes."""
+
+WORKERS = 2
+"""Solves run at once; more wait in the queue."""
+
+QUEUE = 8
+"""Solves waiting for a worker; one more is answered 503 at once."""
+
+MAX_CONNECTIONS = 64
+"""Open connections at once; one more is closed unanswered (each holds a thread)."""
+
+SOCKET_SECONDS = 10
+"""Longest wait for any read from a client (headers, body), seconds."""
+
+BODY_SECONDS = 60
+"""Longest time to receive a whole request body, seconds."""
+
+SOLVE_SECONDS = 300
+"""Wall-clock limit of one solve, seconds; the solve is stopped at its next progress report beyond it."""
+
+MAX_ERROR = 400
+"""Longest error message sent, characters (a long input echoed in an error is cut)."""
+
+_LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
 
 
 class HopsApp:
@@ -64,8 +95,15 @@ class HopsApp:
         self.components = {e.uri: e for e in (components or endpoints())}
         self.metadata = {uri: e.metadata(self.hs) for uri, e in self.components.items()}
 
-    def handle(self, method, path, body=b""):
+    def handle(self, method, path, body=b"", headers=None):
         """Answer one HTTP request.
+
+        Parameters
+        ----------
+        method, path : str
+        body : bytes
+        headers : mapping, optional
+            The request's headers; a POST needs ``Content-Type: application/json``.
 
         Returns
         -------
@@ -74,11 +112,17 @@ class HopsApp:
             Metadata, a solve answer, or ``{"values": [], "errors": [message], "warnings": []}``.
         """
         try:
+            if method == "POST" and headers is not None:
+                kind = (headers.get("Content-Type") or "").split(";")[0].strip().lower()
+                if kind != "application/json":
+                    raise HopsError(415, "the request is not Content-Type application/json; send the Hops JSON request")
             return 200, self._route(method, urlsplit(path).path, body)
         except HopsError as error:
             return error.status, _error(str(error))
         except InputError as error:
             return 400, _error(str(error))
+        except MemoryError:
+            return 503, _error("the server ran out of memory on this request; ask for fewer Divisions or creases")
         except Exception as error:
             LOG.exception("Hops request %s %s failed", method, path)
             return 500, _error(f"the server failed on this request ({type(error).__name__}: {error})")
@@ -108,8 +152,14 @@ class HopsApp:
         return self.solve(endpoint, request)
 
     def solve(self, endpoint, request):
-        """Run a component on a parsed request; the Hops answer."""
-        context = {"units": request.get("modelunits") or "Meters"}
+        """Run a component on a parsed request; the Hops answer.
+
+        The solve stops with HTTP 400 at its first progress report past :data:`SOLVE_SECONDS`.
+        """
+        units = request.get("modelunits") or "Meters"
+        if not isinstance(units, str):
+            raise HopsError(400, "modelunits is not a unit name; send a name such as Meters")
+        context = {"units": units, "progress": _deadline(SOLVE_SECONDS)}
         outputs, warnings = endpoint.handler(context, **_inputs(endpoint, request))
         values = []
         for param in endpoint.outputs:
@@ -119,13 +169,33 @@ class HopsApp:
         return {"values": values, "errors": [], "warnings": list(warnings)}
 
 
+def _deadline(seconds):
+    """A ``progress(stage, i, total)`` that stops a solve running longer than ``seconds``."""
+    stop = time.monotonic() + seconds
+
+    def progress(stage, i, total):
+        if time.monotonic() > stop:
+            raise InputError(
+                f"the solve ran longer than the server's {seconds} s limit (at {stage} {i} of {total}); ask for "
+                f"fewer Divisions or Iterations"
+            )
+
+    return progress
+
+
 def _error(message):
+    message = str(message)
+    if len(message) > MAX_ERROR:
+        tail = f"... ({len(message)} characters)"
+        message = message[: MAX_ERROR - len(tail)] + tail
     return {"values": [], "errors": [message], "warnings": []}
 
 
 def _parse(body):
     try:
         request = json.loads(body.decode("utf-8") if isinstance(body, bytes) else body)
+    except RecursionError:
+        raise HopsError(400, "the request body nests too deeply; send the Hops solve request") from None
     except (UnicodeDecodeError, ValueError) as error:
         raise HopsError(400, f"the request body is not JSON ({error}); send the Hops solve request") from None
     if not isinstance(request, dict):
@@ -134,32 +204,89 @@ def _parse(body):
 
 
 class _Handler(BaseHTTPRequestHandler):
-    """Reads one request, asks the server's :class:`HopsApp`, writes JSON."""
+    """Reads one request, asks the server's :class:`HopsApp`, writes JSON (for every status)."""
 
-    timeout = 120
+    timeout = SOCKET_SECONDS
 
     def do_GET(self):
-        self._answer(*self.server.app.handle("GET", self.path))
+        if self._host_allowed():
+            self._answer(*self.server.app.handle("GET", self.path))
 
     def do_HEAD(self):
-        self._answer(*self.server.app.handle("HEAD", self.path), body=False)
+        if self._host_allowed():
+            self._answer(*self.server.app.handle("HEAD", self.path), body=False)
 
     def do_POST(self):
+        if not self._host_allowed():
+            return
         length = self.headers.get("Content-Length")
-        if length is None or not length.strip().isdigit():
+        if length is None:
             self._answer(411, _error("the request has no Content-Length; send the body with its length"))
             return
+        if not length.strip().isdigit():
+            self.close_connection = True
+            self._answer(400, _error("the request's Content-Length is not a number of bytes; send a valid one"))
+            return
         if int(length) > MAX_BODY:
+            self.close_connection = True
             self._answer(413, _error(f"the request body exceeds {MAX_BODY} bytes; send fewer or smaller inputs"))
             return
-        body = self.rfile.read(int(length))
-        self._answer(*self.server.app.handle("POST", self.path, body))
+        body = self._body(int(length))
+        if body is None:
+            return
+        if not self.server.queue.acquire(blocking=False):
+            self._answer(503, _error(f"the server is busy ({WORKERS + QUEUE} solves running or waiting); try later"))
+            return
+        try:
+            with self.server.workers:
+                answer = self.server.app.handle("POST", self.path, body, self.headers)
+        finally:
+            self.server.queue.release()
+        del body
+        self._answer(*answer)
+
+    def _not_allowed(self):
+        self._answer(405, _error(f"{self.command} is not allowed; GET a component or POST to /solve"))
+
+    do_PUT = do_DELETE = do_PATCH = do_OPTIONS = _not_allowed
+
+    def _body(self, length):
+        """The request body, read within :data:`BODY_SECONDS`; None (answered 408) when the client is too slow."""
+        stop, chunks, got = time.monotonic() + BODY_SECONDS, [], 0
+        while got < length:
+            chunk = self.rfile.read(min(length - got, 2**16))
+            if not chunk or time.monotonic() > stop:
+                self.close_connection = True
+                if chunk:
+                    self._answer(408, _error(f"the request body took longer than {BODY_SECONDS} s; send it faster"))
+                return None
+            chunks.append(chunk)
+            got += len(chunk)
+        return b"".join(chunks)
+
+    def _host_allowed(self):
+        """True when the Host header names the address served (a web page elsewhere cannot start jobs)."""
+        allowed = self.server.allowed_hosts
+        host = (self.headers.get("Host") or "").strip().lower()
+        name = host[1:].split("]")[0] if host.startswith("[") else host.rsplit(":", 1)[0] if ":" in host else host
+        if allowed is None or name in allowed:
+            return True
+        self.close_connection = True
+        self._answer(403, _error(f"Host {host[:60]!r} is not this server's address; connect to it directly"))
+        return False
+
+    def send_error(self, code, message=None, explain=None):
+        """http.server's own errors (bad request line, unsupported method, long headers) as JSON."""
+        self.close_connection = True
+        self._answer(code, _error(message or explain or "bad request"))
 
     def _answer(self, status, payload, body=True):
         data = json.dumps(payload).encode("utf-8")
         self.send_response(status)
         self.send_header("Content-Type", "application/json")
         self.send_header("Content-Length", str(len(data)))
+        if self.close_connection:
+            self.send_header("Connection", "close")
         self.end_headers()
         if body:
             self.wfile.write(data)
@@ -169,13 +296,41 @@ class _Handler(BaseHTTPRequestHandler):
 
 
 class HopsServer(ThreadingHTTPServer):
-    """A threading HTTP server (one thread per request) around a :class:`HopsApp`."""
+    """A threading HTTP server around a :class:`HopsApp`, bounded for a shared machine.
+
+    At most :data:`MAX_CONNECTIONS` connections (a thread each), :data:`WORKERS`
+    solves at once with :data:`QUEUE` more waiting (503 beyond), a Host header
+    naming the bound address (any, when bound to all interfaces).
+    """
 
     daemon_threads = True
+    request_queue_size = MAX_CONNECTIONS
 
     def __init__(self, address, app):
         self.app = app
+        self.workers = threading.BoundedSemaphore(WORKERS)
+        self.queue = threading.BoundedSemaphore(WORKERS + QUEUE)
+        self.connections = threading.BoundedSemaphore(MAX_CONNECTIONS)
+        host = str(address[0]).lower()
+        self.allowed_hosts = None if host in ("", "0.0.0.0", "::") else _LOCAL_HOSTS | {host}
         super().__init__(address, _Handler)
+
+    def process_request(self, request, client_address):
+        """Serve a connection in a thread, or close it at once when :data:`MAX_CONNECTIONS` are open."""
+        if not self.connections.acquire(blocking=False):
+            self.shutdown_request(request)
+            return
+        try:
+            super().process_request(request, client_address)
+        except Exception:
+            self.connections.release()
+            raise
+
+    def process_request_thread(self, request, client_address):
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self.connections.release()
 
     def handle_error(self, request, client_address):
         """A connection that failed (such as a client gone mid-answer) is logged, not printed."""
@@ -198,8 +353,9 @@ def make_server(host="127.0.0.1", port=5000, app=None):
     app = app or create_app()
     try:
         return HopsServer((host, int(port)), app)
-    except OSError as error:
-        raise InputError(f"cannot listen on {host}:{port} ({error.strerror or error}); choose another --port") from None
+    except (OSError, OverflowError) as error:
+        reason = getattr(error, "strerror", None) or error
+        raise InputError(f"cannot listen on {host}:{port} ({reason}); choose another --port") from None
 
 
 def serve(host="127.0.0.1", port=5000):

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 import os
+import stat
 import struct
 from dataclasses import dataclass
 from dataclasses import field
@@ -58,6 +59,16 @@ MAGIC = b"3D Geometry File Format "
 #: A crease whose control polygon is shorter than this fraction of the model's
 #: bounding-box diagonal is degenerate (the polygon bounds the curve's length).
 DEGENERATE_LENGTH = 1e-6
+
+#: Largest .3dm file read, bytes: a bigger one is refused before it is read.
+MAX_FILE_BYTES = 256 * 2**20
+
+#: Range of model sizes (bounding-box diagonal, model units) the solvers' tolerances hold over.
+SIZE_RANGE = (1e-6, 1e9)
+
+#: Largest distance of a model from the origin, in model sizes: beyond it the coordinates lose the
+#: precision the limits ask for (1e-10 of the size needs 1e6 x the 2.2e-16 of a double).
+MAX_OFFSET = 1e6
 
 
 _HEADER_SIZE = 32
@@ -390,11 +401,28 @@ def _indices(items: Sequence[_Item]) -> str:
 
 
 def _check_lengths(surface: NurbsSurfaceData, creases: Sequence[_Item], units: str) -> None:
-    """Raise InputError for a crease whose control points coincide or whose control polygon is tiny."""
+    """Raise InputError for non-finite or out-of-range coordinates, or a crease that is a point or tiny."""
+    for what, data in [("the target surface", surface)] + [(f"crease '{item.name}'", item.data) for item in creases]:
+        values = np.concatenate([np.ravel(data.control_points), np.ravel(data.weights)]).astype(float)
+        if not np.isfinite(values).all():
+            raise InputError(f"{what} has infinite or undefined (NaN) control points or weights; redraw it")
     points = [np.asarray(surface.control_points, dtype=float).reshape(-1, 3)]
     points += [np.asarray(item.data.control_points, dtype=float) for item in creases]
     everything = np.concatenate(points)
-    size = float(np.linalg.norm(everything.max(axis=0) - everything.min(axis=0)))
+    low, high = everything.min(axis=0), everything.max(axis=0)
+    with np.errstate(over="ignore"):
+        size = float(np.linalg.norm(high - low))
+    offset = float(np.abs(0.5 * (low + high)).max())
+    if not SIZE_RANGE[0] <= size <= SIZE_RANGE[1]:
+        raise InputError(
+            f"the model is {size:.3g} {units} across, outside the {SIZE_RANGE[0]:g} to {SIZE_RANGE[1]:g} {units} "
+            f"curvefold's tolerances hold over; scale it (Rhino: Scale) or change the model units"
+        )
+    if offset > MAX_OFFSET * size:
+        raise InputError(
+            f"the model lies {offset:.3g} {units} from the origin but is only {size:.3g} {units} across, too far "
+            f"for the precision the limits need; move it near the origin (Rhino: Move) and run again"
+        )
     for item in creases:
         polygon = np.asarray(item.data.control_points, dtype=float)
         length = float(np.linalg.norm(np.diff(polygon, axis=0), axis=1).sum())
@@ -428,11 +456,20 @@ def _load(path: str) -> Tuple[rhino3dm.File3dm, int]:
 
 
 def _read_bytes(path: str) -> bytes:
+    """The bytes of a regular file of at most :data:`MAX_FILE_BYTES` (a FIFO or device is refused unopened)."""
     if os.path.isdir(path):
         raise InputError(f"{path} is a folder, not a .3dm file; give the path of a .3dm file")
     try:
+        status = os.stat(path)
+        if not stat.S_ISREG(status.st_mode):
+            raise InputError(f"{path} is not a regular file (a pipe, socket or device); give the path of a .3dm file")
+        if status.st_size > MAX_FILE_BYTES:
+            raise InputError(
+                f"{path} is {status.st_size / 2**20:.0f} MiB, more than the {MAX_FILE_BYTES // 2**20} MiB curvefold "
+                f"reads; save only the surface and creases into a new file (Rhino: Export Selected)"
+            )
         with open(path, "rb") as stream:
-            return stream.read()
+            return stream.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
         raise InputError(f"input file not found: {path}; check the path") from None
     except OSError as error:

@@ -1,0 +1,172 @@
+"""The Hops server bounded for a shared machine (issue #11 §3), on a real socket on 127.0.0.1.
+
+Work budgets per request, JSON for every status, Content-Type and Host checks,
+truncated errors, the solve queue and the connection cap; and a bounded soak:
+slow clients, big bodies and a huge-Divisions request while a valid request
+keeps being answered.
+"""
+
+import http.client
+import json
+import socket
+import statistics
+import threading
+import time
+
+import pytest
+from helpers.hops_requests import HOPS_DATA
+from helpers.hops_requests import item
+from helpers.hops_requests import tree
+
+from compas_curvefold.grasshopper.hops import server as hops
+from compas_curvefold.grasshopper.hops.endpoints import BUDGET
+from compas_curvefold.grasshopper.hops.server import make_server
+
+pytest.importorskip("ghhops_server")
+
+
+@pytest.fixture(scope="module")
+def httpd():
+    httpd = make_server("127.0.0.1", 0)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield httpd
+    httpd.shutdown()
+    httpd.server_close()
+
+
+def request(httpd, method="GET", path="/", body=None, headers=None, timeout=60):
+    """(status, parsed JSON answer) of one request on a fresh connection."""
+    connection = http.client.HTTPConnection("127.0.0.1", httpd.server_address[1], timeout=timeout)
+    try:
+        connection.request(method, path, body=body, headers={"Content-Type": "application/json", **(headers or {})})
+        answer = connection.getresponse()
+        assert answer.getheader("Content-Type") == "application/json"
+        return answer.status, json.loads(answer.read() or b"null")
+    finally:
+        connection.close()
+
+
+def develop_with(**values):
+    """The recorded develop request with inputs replaced: name=(type, data JSON text)."""
+    body = json.loads((HOPS_DATA / "develop.json").read_text())
+    body["values"] = [v for v in body["values"] if v["ParamName"] not in values]
+    body["values"] += [tree(name, [item(*value)]) for name, value in values.items()]
+    return json.dumps(body).encode()
+
+
+@pytest.mark.parametrize(
+    "values, words",
+    [
+        ({"Divisions": ("System.Int32", "1000000")}, f"at most {BUDGET.max_divisions}"),
+        ({"Iterations": ("System.Int32", "1000000000")}, f"at most {BUDGET.max_iterations}"),
+        ({"Divisions": ("System.Int32", "500"), "Iterations": ("System.Int32", "90000")}, "vertex-iterations"),
+    ],
+)
+def test_a_request_beyond_the_work_budget_is_refused_at_once_with_the_reason(httpd, values, words):
+    clock = time.perf_counter()
+    status, answer = request(httpd, "POST", "/solve", develop_with(**values))
+    assert status == 400 and words in answer["errors"][0]
+    assert time.perf_counter() - clock < 5
+
+
+def test_every_status_is_json(httpd):
+    assert request(httpd, "PUT", "/solve", b"{}")[0] == 405
+    assert request(httpd, "DELETE", "/")[0] == 405
+    status, answer = request(httpd, "BREW", "/")
+    assert status == 501 and answer["errors"]
+    assert request(httpd, "GET", "/nowhere")[0] == 404
+
+
+def test_content_type_and_host_are_checked(httpd):
+    body = (HOPS_DATA / "develop.json").read_bytes()
+    status, answer = request(httpd, "POST", "/solve", body, {"Content-Type": "text/plain"})
+    assert status == 415 and "application/json" in answer["errors"][0]
+    status, answer = request(httpd, "POST", "/solve", body, {"Host": "evil.example:5000"})
+    assert status == 403 and "evil.example" in answer["errors"][0]
+    assert request(httpd, "GET", "/", headers={"Host": f"localhost:{httpd.server_address[1]}"})[0] == 200
+
+
+def test_malformed_content_length_deep_json_and_long_inputs_get_short_json_errors(httpd):
+    connection = http.client.HTTPConnection("127.0.0.1", httpd.server_address[1], timeout=30)
+    connection.putrequest("POST", "/solve")
+    connection.putheader("Content-Type", "application/json")
+    connection.putheader("Content-Length", "12abc")
+    connection.endheaders()
+    answer = connection.getresponse()
+    assert answer.status == 400 and "Content-Length" in json.loads(answer.read())["errors"][0]
+    connection.close()
+    status, answer = request(httpd, "POST", "/solve", b"[" * 100_000 + b"]" * 100_000)
+    assert status == 400 and "nests too deeply" in answer["errors"][0]
+    status, answer = request(httpd, "POST", "/solve", develop_with(Mode=("System.String", json.dumps("x" * 10**6))))
+    assert status == 400 and len(answer["errors"][0]) <= hops.MAX_ERROR
+
+
+def test_a_full_queue_answers_503_and_frees_again(httpd):
+    taken = 0
+    while httpd.queue.acquire(blocking=False):
+        taken += 1
+    try:
+        status, answer = request(httpd, "POST", "/solve", (HOPS_DATA / "develop.json").read_bytes())
+        assert taken == hops.WORKERS + hops.QUEUE and status == 503 and "busy" in answer["errors"][0]
+    finally:
+        for _ in range(taken):
+            httpd.queue.release()
+    assert request(httpd, "POST", "/solve", (HOPS_DATA / "develop.json").read_bytes())[0] == 200
+
+
+def _slow_client(port, held):
+    """A client that sends half its headers and then nothing, until closed or dropped by the server."""
+    try:
+        sock = socket.create_connection(("127.0.0.1", port), timeout=2)
+        sock.sendall(b"POST /solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Len")
+        held.append(sock)
+    except OSError:
+        pass
+
+
+def test_soak_slow_clients_big_bodies_and_huge_divisions_stay_bounded(httpd):
+    """Bounded: 150 slow clients, 4 big bodies, 1 huge request; stops by itself within a minute.
+
+    Slow clients beyond :data:`MAX_CONNECTIONS` are dropped, so the server's threads stay bounded; a
+    valid request is answered as fast as when idle once they are gone (while they hold every
+    connection slot, new connections are refused: an asynchronous front end would be needed to keep
+    answering then).
+    """
+    port = httpd.server_address[1]
+
+    def latency():
+        clock = time.perf_counter()
+        assert request(httpd, "GET", "/curvefold/develop")[0] == 200
+        return time.perf_counter() - clock
+
+    idle = statistics.median(latency() for _ in range(20))
+    held = []
+    for _ in range(150):
+        _slow_client(port, held)
+    assert threading.active_count() < hops.MAX_CONNECTIONS + 20
+    big = b'{"pointer": "curvefold/develop", "values": "' + b"x" * (hops.MAX_BODY - 100) + b'"}'
+    huge = develop_with(Divisions=("System.Int32", "1000000"))
+    answers = []
+
+    def attempt(body):
+        try:
+            return request(httpd, "POST", "/solve", body)[0]
+        except OSError:
+            return "refused"
+
+    def heavy():
+        answers.extend(attempt(body) for body in [big] * 4 + [huge])
+
+    worker = threading.Thread(target=heavy)
+    worker.start()
+    worker.join(timeout=120)
+    assert not worker.is_alive()
+    for sock in held:
+        sock.close()
+    time.sleep(0.5)
+    loaded = statistics.median(latency() for _ in range(20))
+    assert len(answers) == 5 and set(answers) <= {400, 413, "refused"}
+    assert [attempt(body) for body in (big, huge)] == [400, 400]
+    print(f"soak: idle {idle * 1e3:.2f} ms, after load {loaded * 1e3:.2f} ms")
+    assert loaded < max(2 * idle, idle + 0.01)
