@@ -61,6 +61,8 @@ def _scale(text):
         raise argparse.ArgumentTypeError(f"{text!r} is not a scale; give e.g. 1:20 or 0.05") from None
     if not value > 0 or value != value or value == float("inf"):
         raise argparse.ArgumentTypeError(f"{text!r} is not a positive scale; give e.g. 1:20")
+    if not 1e-6 <= value <= 1e6:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a drawing scale (1:1000000 to 1000000:1); give e.g. 1:20")
     return value
 
 
@@ -142,6 +144,9 @@ def _terminate(signum, frame):
 def main(argv=None):
     """Entry point of the ``curvefold`` command; returns the exit code."""
     parser = _build_parser()
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")  # file names that are not UTF-8
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _terminate)
     try:

@@ -47,7 +47,8 @@ NOT_CUT = ("RULINGS", "NOTES", "FRAME")
 OFF = ("RULINGS",)
 
 
-SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY"}
+SCORE_LAYER = {"M": "SCORE_MOUNTAIN", "V": "SCORE_VALLEY", "F": "RULINGS"}
+"""Layer of a crease run by assignment: a flat crease (F, folded < 0.5 degrees) is neither cut nor scored."""
 
 
 LEGEND = (

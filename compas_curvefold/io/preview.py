@@ -78,6 +78,8 @@ def _folded_panel(axes, result, deviation, norm):
     polygons.set_linewidth(0.3)
     axes.add_collection3d(polygons)
     low, high = result.folded.min(axis=0), result.folded.max(axis=0)
+    pad = np.maximum(0.01 * (high - low).max() - (high - low), 0.0) / 2  # a flat model: no zero-height axis
+    low, high = low - pad, high + pad
     axes.set_xlim(low[0], high[0])
     axes.set_ylim(low[1], high[1])
     axes.set_zlim(low[2], high[2])

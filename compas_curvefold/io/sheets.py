@@ -513,9 +513,10 @@ def _piece(number, span, cut_keys, names, result, points, sides, columns, tabs):
     piece.cut = [_with_tabs(points, loop, own) for loop in boundary_loops(result, used == 1)]
     inside = used == 2
     for run in crease_runs(result, edge_mask=inside):
-        (piece.mountain if run.assignment == "M" else piece.valley).append(points[run.vertices])
+        lines = {"M": piece.mountain, "V": piece.valley}.get(run.assignment, piece.rulings)
+        lines.append(points[run.vertices])
     rulings = np.flatnonzero(inside & (np.asarray(result.edge_kind) == "ruling"))
-    piece.rulings = [points[result.edges[edge]] for edge in rulings]
+    piece.rulings += [points[result.edges[edge]] for edge in rulings]
     piece.tab_folds = [tab.polygon[[0, 3]] for tab in own.values()]
     for key, first in ((right, True), (left, False)):
         if key is not None:

@@ -1,8 +1,8 @@
 """The flat pattern as an SVG in Origami Simulator's conventions, at true physical size.
 
 Colours: boundary ``#000000``, mountain ``#ff0000``, valley ``#0000ff``,
-rulings ``#ffff00`` (Origami Simulator's facet lines, whatever their small
-fold angle's sign).  Every fold line carries ``opacity`` = \\|fold angle\\| / 180
+rulings and flat creases (``F``, folded less than 0.5 degrees) ``#ffff00``
+(Origami Simulator's facet lines, whatever their small fold angle's sign).  Every fold line carries ``opacity`` = \\|fold angle\\| / 180
 and ``stroke-opacity="1"``, which Origami Simulator multiplies into the target
 angle.
 
@@ -12,7 +12,7 @@ Structure, chosen so that the import is exact and the file is readable:
   angle changes along it, so every crease edge is its own ``<line>``.
 * The lines of one crease curve sit in one group ``<g id="crease-<curve>"
   class="crease" data-curve="<curve>">``, with one child group ``<g
-  class="crease-run" data-assignment="M|V">`` per mountain/valley run, so each
+  class="crease-run" data-assignment="M|V|F">`` per mountain/valley run, so each
   crease appears exactly once, in order along the curve.  Groups carry no
   transform (Origami Simulator composes ancestors' transforms, so none is safest).
 * Each boundary loop (the outer one, and the hole of a ring pattern) is one
@@ -47,7 +47,7 @@ MARGIN_MM = 5.0
 USER_UNITS_PER_MM = 100.0
 
 
-COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "ruling": "#ffff00"}
+COLOURS = {"B": "#000000", "M": "#ff0000", "V": "#0000ff", "F": "#ffff00", "ruling": "#ffff00"}
 
 
 def write_svg(path, result, scale=1.0, units_to_mm=None):

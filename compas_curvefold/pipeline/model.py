@@ -56,7 +56,8 @@ def model_from_3dm(path, surface_layer="surface", crease_layer="creases"):
         curves.append(CreaseCurve(evaluator.polyline(), closed=evaluator.is_closed, name=name))
     surface = NurbsTargetSurface(data.surface)
     found = list(data.found) + [check_on_surface(curves, surface, data.units)]
-    stem = os.path.splitext(os.path.basename(path))[0]
+    stem = os.path.splitext(os.path.basename(os.fsdecode(path)))[0]
+    stem = stem.encode("utf-8", "surrogateescape").decode("utf-8", "replace")  # a name that is not UTF-8
     return Model(curves, surface, data.units, stem, found)
 
 

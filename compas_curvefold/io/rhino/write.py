@@ -227,7 +227,7 @@ def _add_flat_creases(add, result, flat, shift):
             "fold_angles_deg": json.dumps([float(a) for a in result.fold_angle[run.edges]]),
             **shift,
         }
-        layer = "flat_mountain" if run.assignment == "M" else "flat_valley"
+        layer = {"M": "flat_mountain", "V": "flat_valley"}.get(run.assignment, "flat_pattern")
         add(layer, _polyline(flat[run.vertices]), f"crease {run.curve}", strings)
 
 
