@@ -2,9 +2,9 @@
 
 Colours: boundary ``#000000``, mountain ``#ff0000``, valley ``#0000ff``,
 rulings and flat creases (``F``, folded less than 0.5 degrees) ``#ffff00``
-(Origami Simulator's facet lines, whatever their small fold angle's sign).  Every fold line carries ``opacity`` = \\|fold angle\\| / 180
-and ``stroke-opacity="1"``, which Origami Simulator multiplies into the target
-angle.
+(Origami Simulator's facet lines, whatever their small fold angle's sign).
+Every fold line carries ``opacity`` = \\|fold angle\\| / 180 and
+``stroke-opacity="1"``, which Origami Simulator multiplies into the target angle.
 
 Structure, chosen so that the import is exact and the file is readable:
 
