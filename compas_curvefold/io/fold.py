@@ -20,6 +20,7 @@ same arrays bit for bit.
 
 import json
 import os
+import stat
 import uuid
 
 import numpy as np
@@ -28,8 +29,10 @@ from compas_curvefold import __version__
 from compas_curvefold.errors import InputError
 from compas_curvefold.io.report_json import _plain
 from compas_curvefold.mesh.topology import edge_faces_for
+from compas_curvefold.mesh.topology import edges_from_faces
 from compas_curvefold.metrics.harness import measure
 from compas_curvefold.metrics.harness import untouched_baseline
+from compas_curvefold.metrics.limits import LIMITS
 from compas_curvefold.metrics.limits import check_limits
 from compas_curvefold.metrics.measures import assign_mountain_valley
 from compas_curvefold.metrics.measures import fold_angles
@@ -139,15 +142,48 @@ def write_fold(path, result, creator=f"compas_curvefold {__version__}"):
             os.remove(temporary)
 
 
+MAX_FOLD_BYTES = 256 * 2**20
+"""Largest FOLD file read, bytes."""
+
+MAX_DEPTH = 32
+"""Deepest nesting of lists and objects in a FOLD file (a result's is 4)."""
+
+MAX_COORDINATE = 1e12
+"""Largest absolute coordinate read, in the file's units (beyond it the measures overflow)."""
+
+
+def _depth(value, limit):
+    """Nesting depth of a JSON value, counted without recursion, stopping past ``limit``."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        value, depth = stack.pop()
+        if isinstance(value, (list, dict)):
+            deepest = max(deepest, depth)
+            if deepest > limit:
+                return deepest
+            stack.extend((item, depth + 1) for item in (value.values() if isinstance(value, dict) else value))
+    return deepest
+
+
 def _load_document(path):
-    """The top-level JSON object of a file, or InputError."""
+    """The top-level JSON object of a regular file of at most :data:`MAX_FOLD_BYTES`, or InputError."""
     try:
+        status = os.stat(path)
+        if not stat.S_ISREG(status.st_mode):
+            raise InputError(f"cannot read {os.fspath(path)!r} (not a regular file: a folder, pipe or device); {_FIX}")
+        if status.st_size > MAX_FOLD_BYTES:
+            raise InputError(f"{os.fspath(path)!r} is larger than {MAX_FOLD_BYTES // 2**20} MiB; {_FIX}")
         with open(path, encoding="utf-8") as stream:
             document = json.load(stream)
     except OSError as error:
         raise InputError(f"cannot read {os.fspath(path)!r} ({error.strerror or error}); {_FIX}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise InputError(f"{os.fspath(path)!r} is not JSON ({error}); {_FIX}") from None
+    except RecursionError:
+        raise InputError(f"{os.fspath(path)!r} nests lists or objects too deeply; {_FIX}") from None
+    except (UnicodeDecodeError, ValueError) as error:
+        reason = str(error)[:120]
+        raise InputError(f"{os.fspath(path)!r} is not JSON ({reason}); {_FIX}") from None
+    if _depth(document, MAX_DEPTH) > MAX_DEPTH:
+        raise InputError(f"{os.fspath(path)!r} nests lists or objects deeper than {MAX_DEPTH}; {_FIX}")
     if not isinstance(document, dict):
         raise InputError(f"{os.fspath(path)!r} is JSON but not a FOLD object; {_FIX}")
     return document
@@ -173,6 +209,10 @@ def _frames(document, path):
 
 def _pick_frames(frames, path):
     """The crease-pattern frame and the folded-form frame."""
+    for frame in frames:
+        classes = frame.get("frame_classes", [])
+        if not isinstance(classes, list) or not all(isinstance(c, str) for c in classes):
+            raise InputError(f"{path!r}: frame_classes is not a list of names; {_FIX}")
     folded = [frame for frame in frames if "foldedForm" in frame.get("frame_classes", [])]
     flat = [frame for frame in frames if "creasePattern" in frame.get("frame_classes", [])]
     flat = flat or [frame for frame in frames if "foldedForm" not in frame.get("frame_classes", [])]
@@ -189,10 +229,12 @@ def _numbers(frame, key, path, columns):
         raise InputError(f"{path!r} has no {key}; {_FIX}")
     try:
         array = np.asarray(frame[key], dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(f"{path!r}: {key} is not a regular array of numbers; {_FIX}") from None
     if array.ndim != 2 or array.shape[1] not in columns or not np.isfinite(array).all():
         raise InputError(f"{path!r}: {key} is not a list of {' or '.join(map(str, columns))}-number rows; {_FIX}")
+    if np.abs(array).max(initial=0.0) > MAX_COORDINATE:
+        raise InputError(f"{path!r}: {key} holds numbers beyond {MAX_COORDINATE:g}; {_FIX}")
     return array
 
 
@@ -224,9 +266,11 @@ def _per_edge(frame, key, path, count, dtype):
     values = frame[key]
     if not isinstance(values, list) or len(values) != count:
         raise InputError(f"{path!r}: {key} does not have one entry per edge ({count}); {_FIX}")
+    if dtype is str and not all(isinstance(value, str) for value in values):
+        raise InputError(f"{path!r}: {key} holds entries that are not text; {_FIX}")
     try:
         array = np.asarray(values, dtype=dtype)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(f"{path!r}: {key} holds entries of the wrong type; {_FIX}") from None
     if array.ndim != 1 or (dtype is float and not np.isfinite(array).all()):
         raise InputError(f"{path!r}: {key} holds entries of the wrong type; {_FIX}")
@@ -253,6 +297,34 @@ def _edge_data(frame, path, folded, faces, edges):
     return angle, assignment, kind, curve
 
 
+def _check_edges_cover_faces(faces, edges, path):
+    """InputError unless ``edges`` lists every edge of the faces once, and no other."""
+    known, _ = edges_from_faces(faces)
+    keys = {tuple(edge) for edge in np.sort(known, axis=1).tolist()}
+    listed = [tuple(edge) for edge in np.sort(edges, axis=1).tolist()]
+    if len(listed) != len(keys) or set(listed) != keys:
+        raise InputError(
+            f"{path!r}: edges_vertices lists {len(listed)} edges ({len(set(listed))} distinct) but the faces have "
+            f"{len(keys)}; give every edge of the faces once; {_FIX}"
+        )
+
+
+def _flag(document, key, path):
+    """A true/false key (default false); the text "false" is not true."""
+    value = document.get(key, False)
+    if not isinstance(value, bool):
+        raise InputError(f"{path!r}: {key} is {str(value)[:40]!r}, not true or false; {_FIX}")
+    return value
+
+
+def _mode(document, path):
+    """``curvefold:mode`` (default ``"kangaroo"``), one of the modes with limits."""
+    mode = document.get("curvefold:mode") or "kangaroo"
+    if not isinstance(mode, str) or mode not in LIMITS:
+        raise InputError(f"{path!r}: unknown mode {str(mode)[:40]!r}; give one of {', '.join(sorted(LIMITS))}")
+    return mode
+
+
 def _result_from_document(document, path):
     """A FoldResult from a FOLD document (module docstring; defaults for foreign files)."""
     flat_frame, folded_frame = _pick_frames(_frames(document, path), path)
@@ -266,6 +338,7 @@ def _result_from_document(document, path):
         folded = np.column_stack([folded, np.zeros(len(folded))])
     faces = _faces(flat_frame, path, len(flat))
     edges = _indices(flat_frame, "edges_vertices", path, len(flat), (2,))
+    _check_edges_cover_faces(faces, edges, path)
     angle, assignment, kind, curve = _edge_data(flat_frame, path, folded, faces, edges)
     curves = document.get("curvefold:design_curves", [])
     if not isinstance(curves, list):
@@ -284,7 +357,7 @@ def _result_from_document(document, path):
         assignment=assignment,
         edge_curve=curve,
         design_curves=[_numbers({"curve": c}, "curve", path, (3,)) for c in curves],
-        closed=bool(document.get("curvefold:closed", False)),
+        closed=_flag(document, "curvefold:closed", path),
         units=str(units),
         report=dict(report) if isinstance(report, dict) else {},
     )
@@ -343,8 +416,11 @@ def validate_fold(path):
         As :func:`read_fold`, or for an unknown mode.
     """
     document = _load_document(path)
+    mode = _mode(document, os.fspath(path))
     result = _result_from_document(document, os.fspath(path))
-    mode = document.get("curvefold:mode") or "kangaroo"
     report = {"mode": mode}
     report.update(measure(result, untouched_baseline(result)))
-    return report, check_limits(report, mode)
+    failures = check_limits(report, mode)
+    if not result.design_curves:
+        failures.append("cannot judge fidelity: no design curves (curvefold:design_curves is missing or empty)")
+    return report, failures

@@ -2,7 +2,8 @@
 
 from compas_curvefold.errors import InputError
 
-# The figures a result must meet, per mode: key -> (operator, limit).
+# The figures a result must meet, per mode: key -> (operator, limit).  ``fold_angle_error_max``
+# (degrees) compares the stored fold angles with those recomputed from the folded form.
 LIMITS = {
     "kangaroo": {
         "planarity_gain": (">=", 3.0),
@@ -13,6 +14,7 @@ LIMITS = {
         "crease_deviation_max": ("<=", 0.005),
         "design_coverage_max": ("<=", 0.01),
         "assignment_errors": ("==", 0),
+        "fold_angle_error_max": ("<=", 1e-3),
     },
     "exact": {
         "planarity_max": ("<=", 1e-10),
@@ -25,6 +27,7 @@ LIMITS = {
         "design_coverage_max": ("<=", 0.03),
         "assignment_errors": ("==", 0),
         "flat_clockwise_faces": ("==", 0),
+        "fold_angle_error_max": ("<=", 1e-6),
     },
 }
 

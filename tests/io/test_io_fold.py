@@ -193,7 +193,9 @@ def test_foreign_file_gets_sensible_defaults(tmp_path, result):
     assert np.all(back.edge_kind[boundary] == "boundary") and np.all(back.edge_kind[~boundary] == "crease")
     assert np.all(back.edge_curve == -1) and back.design_curves == [] and back.units == "Millimeters"
     report, failures = validate_fold(path)
-    assert report["mode"] == "kangaroo" and failures == []
+    assert report["mode"] == "kangaroo" and failures == [
+        "cannot judge fidelity: no design curves (curvefold:design_curves is missing or empty)"
+    ]
 
 
 def test_foreign_assignments_set_the_kinds(tmp_path, result):
