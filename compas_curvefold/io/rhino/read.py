@@ -30,8 +30,11 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import stat
 import struct
+import threading
+import time
 from dataclasses import dataclass
 from dataclasses import field
 from typing import Dict
@@ -441,6 +444,7 @@ def _load(path: str) -> Tuple[rhino3dm.File3dm, int]:
     """(File3dm, archive version) of a checked, complete .3dm file."""
     data = _read_bytes(path)
     version, records = _scan_archive(data, path)
+    _check_read_time(data, path)
     model = rhino3dm.File3dm.FromByteArray(data)
     if model is None:
         raise InputError(
@@ -453,6 +457,38 @@ def _load(path: str) -> Tuple[rhino3dm.File3dm, int]:
             f"{path} is damaged: rhino3dm read {read} of its {records} objects; open it in Rhino and save it again"
         )
     return model, version
+
+
+#: Longest rhino3dm may take to read a file, seconds, plus this much per MiB (a damaged nested
+#: chunk can make it spend minutes before it gives up).
+READ_SECONDS = (10.0, 1.0)
+
+
+def _check_read_time(data: bytes, path: str) -> None:
+    """Raise InputError when rhino3dm does not finish reading ``data`` within :data:`READ_SECONDS`.
+
+    The read is tried first in a forked child that is killed at the limit (POSIX, and only in a
+    single-threaded process, where forking is safe); elsewhere nothing is checked.
+    """
+    if not hasattr(os, "fork") or threading.active_count() > 1:
+        return
+    limit = READ_SECONDS[0] + READ_SECONDS[1] * len(data) / 2**20
+    child = os.fork()
+    if child == 0:  # pragma: no cover - the child only reads and exits
+        try:
+            rhino3dm.File3dm.FromByteArray(data)
+        finally:
+            os._exit(0)
+    stop = time.monotonic() + limit
+    while os.waitpid(child, os.WNOHANG) == (0, 0):
+        if time.monotonic() > stop:
+            os.kill(child, signal.SIGKILL)
+            os.waitpid(child, 0)
+            raise InputError(
+                f"rhino3dm did not finish reading {path} in {limit:.0f} s (a damaged section); open it in Rhino "
+                f"and save it again"
+            )
+        time.sleep(0.01)
 
 
 def _read_bytes(path: str) -> bytes:
