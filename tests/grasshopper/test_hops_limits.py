@@ -47,9 +47,9 @@ def request(httpd, method="GET", path="/", body=None, headers=None, timeout=60):
         connection.close()
 
 
-def develop_with(**values):
-    """The recorded develop request with inputs replaced: name=(type, data JSON text)."""
-    body = json.loads((HOPS_DATA / "develop.json").read_text())
+def develop_with(recording="develop", **values):
+    """A recorded request with inputs replaced: name=(type, data JSON text)."""
+    body = json.loads((HOPS_DATA / f"{recording}.json").read_text())
     body["values"] = [v for v in body["values"] if v["ParamName"] not in values]
     body["values"] += [tree(name, [item(*value)]) for name, value in values.items()]
     return json.dumps(body).encode()
@@ -61,6 +61,8 @@ def develop_with(**values):
         ({"Divisions": ("System.Int32", "1000000")}, f"at most {BUDGET.max_divisions}"),
         ({"Iterations": ("System.Int32", "1000000000")}, f"at most {BUDGET.max_iterations}"),
         ({"Divisions": ("System.Int32", "500"), "Iterations": ("System.Int32", "90000")}, "vertex-iterations"),
+        ({"recording": "pipeline", "Divisions": ("System.Int32", "1000000")}, f"at most {BUDGET.max_divisions}"),
+        ({"recording": "unfold", "MaxIterations": ("System.Int32", "1000000000")}, f"at most {BUDGET.max_iterations}"),
     ],
 )
 def test_a_request_beyond_the_work_budget_is_refused_at_once_with_the_reason(httpd, values, words):

@@ -105,12 +105,6 @@ def _unfold_settings(max_iterations):
     return UnfoldSettings(max_iterations=int(max_iterations))
 
 
-def _budgeted(curves, divisions, iterations):
-    """The creases, refused with the reason when the request asks more than :data:`BUDGET`."""
-    check_budget(len(curves), divisions, iterations, BUDGET)
-    return curves
-
-
 def _unconverged(report):
     """The warning of a report whose solve did not converge (none when it did)."""
     if report.get("converged") is not False:
@@ -123,7 +117,8 @@ def _unconverged(report):
 def solve_develop(context, Creases, Divisions, Mode, Iterations, Surface):
     """``/curvefold/develop``: the creases' strip mesh folded developable."""
     surface = cv.target_surface(Surface) if Surface is not None else None
-    curves = _budgeted(cv.crease_curves(Creases), Divisions, Iterations)
+    curves = cv.crease_curves(Creases)
+    check_budget(len(curves), Divisions, Iterations, BUDGET)
     folded = cv.develop_strips(curves, Divisions, Mode, _develop_settings(Iterations), surface, context["units"])
     strip, attributes, mesh = _strip_outputs(folded)
     rulings = cv.lines_to_rhino(strip.vertices, strip.edges[strip.edge_kind == "ruling"], rhino3dm)
@@ -175,8 +170,7 @@ def solve_validate(context, Folded, Flat, Creases, Mode):
 def solve_pipeline(context, Creases, Divisions, Mode, Iterations, MaxIterations, Surface):
     """``/curvefold/pipeline``: the whole run, as ``pipeline.fold``."""
     surface = cv.target_surface(Surface) if Surface is not None else None
-    curves = _budgeted(cv.crease_curves(Creases), Divisions, Iterations + MaxIterations)
-    model = Model(curves, surface, context["units"], "hops")
+    model = Model(cv.crease_curves(Creases), surface, context["units"], "hops")
     result = fold(
         model,
         Divisions,
