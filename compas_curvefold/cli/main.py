@@ -147,24 +147,10 @@ def main(argv=None):
     for stream in (sys.stdout, sys.stderr):
         if hasattr(stream, "reconfigure"):
             stream.reconfigure(errors="backslashreplace")  # file names that are not UTF-8
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, _terminate)
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     try:
-        args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return 2
-        if args.command == "validate":
-            return _validate(args)
-        if args.command == "cases":
-            return _cases()
-        if args.command == "serve":
-            from compas_curvefold.grasshopper.hops.server import serve
-
-            serve(args.host, args.port)
-            return 0
-        say = _printer(args.quiet)
-        return _demo(args, say) if args.command == "demo" else _run(args, say)
+        return _command(parser, argv)
     except InputError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
@@ -174,6 +160,28 @@ def main(argv=None):
     except MemoryError:
         print("error: out of memory; give fewer divisions or a smaller model", file=sys.stderr)
         return 2
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _command(parser, argv):
+    """Parse the arguments and run the command; its exit code."""
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    if args.command == "validate":
+        return _validate(args)
+    if args.command == "cases":
+        return _cases()
+    if args.command == "serve":
+        from compas_curvefold.grasshopper.hops.server import serve
+
+        serve(args.host, args.port)
+        return 0
+    say = _printer(args.quiet)
+    return _demo(args, say) if args.command == "demo" else _run(args, say)
 
 
 if __name__ == "__main__":
