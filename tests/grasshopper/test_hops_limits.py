@@ -119,56 +119,38 @@ def test_a_full_queue_answers_503_and_frees_again(httpd):
 
 def _slow_client(port, held):
     """A client that sends half its headers and then nothing, until closed or dropped by the server."""
-    try:
-        sock = socket.create_connection(("127.0.0.1", port), timeout=2)
-        sock.sendall(b"POST /solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Len")
-        held.append(sock)
-    except OSError:
-        pass
+    sock = socket.create_connection(("127.0.0.1", port), timeout=2)
+    sock.sendall(b"POST /solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Len")
+    held.append(sock)
 
 
 def test_soak_slow_clients_big_bodies_and_huge_divisions_stay_bounded(httpd):
-    """Bounded: 150 slow clients, 4 big bodies, 1 huge request; stops by itself within a minute.
+    """300 slow clients, 4 big bodies and a huge-Divisions request at once; bounded, stops by itself.
 
-    Slow clients beyond :data:`MAX_CONNECTIONS` are dropped, so the server's threads stay bounded; a
-    valid request is answered as fast as when idle once they are gone (while they hold every
-    connection slot, new connections are refused: an asynchronous front end would be needed to keep
-    answering then).
+    The slow clients hold every connection slot; each newcomer evicts the one that has waited
+    longest for its headers, so a valid solve is still answered, as fast as when idle.
     """
     port = httpd.server_address[1]
+    valid = (HOPS_DATA / "develop.json").read_bytes()
 
-    def latency():
+    def solve_seconds():
         clock = time.perf_counter()
-        assert request(httpd, "GET", "/curvefold/develop")[0] == 200
+        assert request(httpd, "POST", "/solve", valid)[0] == 200
         return time.perf_counter() - clock
 
-    idle = statistics.median(latency() for _ in range(20))
+    idle = statistics.median(solve_seconds() for _ in range(3))
     held = []
-    for _ in range(150):
+    for _ in range(300):
         _slow_client(port, held)
-    assert threading.active_count() < hops.MAX_CONNECTIONS + 20
-    big = b'{"pointer": "curvefold/develop", "values": "' + b"x" * (hops.MAX_BODY - 100) + b'"}'
-    huge = develop_with(Divisions=("System.Int32", "1000000"))
-    answers = []
-
-    def attempt(body):
-        try:
-            return request(httpd, "POST", "/solve", body)[0]
-        except OSError:
-            return "refused"
-
-    def heavy():
-        answers.extend(attempt(body) for body in [big] * 4 + [huge])
-
-    worker = threading.Thread(target=heavy)
-    worker.start()
-    worker.join(timeout=120)
-    assert not worker.is_alive()
-    for sock in held:
-        sock.close()
-    time.sleep(0.5)
-    loaded = statistics.median(latency() for _ in range(20))
-    assert len(answers) == 5 and set(answers) <= {400, 413, "refused"}
-    assert [attempt(body) for body in (big, huge)] == [400, 400]
-    print(f"soak: idle {idle * 1e3:.2f} ms, after load {loaded * 1e3:.2f} ms")
-    assert loaded < max(2 * idle, idle + 0.01)
+    try:
+        assert len(held) == 300 and threading.active_count() < hops.MAX_CONNECTIONS + 20
+        big = b'{"pointer": "curvefold/develop", "values": "' + b"x" * (hops.MAX_BODY - 100) + b'"}'
+        huge = develop_with(Divisions=("System.Int32", "1000000"))
+        assert [request(httpd, "POST", "/solve", body)[0] for body in [big] * 4 + [huge]] == [400] * 5
+        loaded = statistics.median(solve_seconds() for _ in range(3))
+        assert threading.active_count() < hops.MAX_CONNECTIONS + 20
+    finally:
+        for sock in held:
+            sock.close()
+    print(f"soak: a valid solve idle {idle * 1e3:.0f} ms, with 300 slow clients {loaded * 1e3:.0f} ms")
+    assert loaded < 2 * idle

@@ -38,6 +38,7 @@ Geometry is rhino3dm's, so meshes come back with float32 vertices.
 
 import json
 import logging
+import socket
 import threading
 import time
 from http.server import BaseHTTPRequestHandler
@@ -208,6 +209,20 @@ class _Handler(BaseHTTPRequestHandler):
 
     timeout = SOCKET_SECONDS
 
+    def handle_one_request(self):
+        """One request; while its request line and headers are awaited the connection may be evicted."""
+        self.server.awaiting(self.connection, True)
+        try:
+            super().handle_one_request()
+        finally:
+            self.server.awaiting(self.connection, False)
+
+    def parse_request(self):
+        try:
+            return super().parse_request()
+        finally:
+            self.server.awaiting(self.connection, False)
+
     def do_GET(self):
         if self._host_allowed():
             self._answer(*self.server.app.handle("GET", self.path))
@@ -298,7 +313,8 @@ class _Handler(BaseHTTPRequestHandler):
 class HopsServer(ThreadingHTTPServer):
     """A threading HTTP server around a :class:`HopsApp`, bounded for a shared machine.
 
-    At most :data:`MAX_CONNECTIONS` connections (a thread each), :data:`WORKERS`
+    At most :data:`MAX_CONNECTIONS` connections (a thread each; at the cap, the one waiting
+    longest for its headers is dropped for a newcomer), :data:`WORKERS`
     solves at once with :data:`QUEUE` more waiting (503 beyond), a Host header
     naming the bound address (any, when bound to all interfaces).
     """
@@ -311,15 +327,44 @@ class HopsServer(ThreadingHTTPServer):
         self.workers = threading.BoundedSemaphore(WORKERS)
         self.queue = threading.BoundedSemaphore(WORKERS + QUEUE)
         self.connections = threading.BoundedSemaphore(MAX_CONNECTIONS)
+        self._awaiting = {}
+        self._lock = threading.Lock()
         host = str(address[0]).lower()
         self.allowed_hosts = None if host in ("", "0.0.0.0", "::") else _LOCAL_HOSTS | {host}
         super().__init__(address, _Handler)
 
+    def awaiting(self, connection, waiting):
+        """Note that a connection is (or is no longer) waiting for a request's headers."""
+        with self._lock:
+            if waiting:
+                self._awaiting[connection] = time.monotonic()
+            else:
+                self._awaiting.pop(connection, None)
+
+    def _evict_slowest(self):
+        """Drop the connection that has waited longest for its headers (a slow or idle client)."""
+        with self._lock:
+            if not self._awaiting:
+                return
+            connection = min(self._awaiting, key=self._awaiting.get)
+            del self._awaiting[connection]
+        try:
+            connection.shutdown(socket.SHUT_RDWR)
+        except OSError:
+            pass
+
     def process_request(self, request, client_address):
-        """Serve a connection in a thread, or close it at once when :data:`MAX_CONNECTIONS` are open."""
+        """Serve a connection in a thread; at :data:`MAX_CONNECTIONS`, first drop the slowest one waiting.
+
+        A client that sends its request at once is served while slow clients hold every slot: each
+        newcomer evicts the connection that has waited longest for its headers, or is closed when
+        every open connection is busy with a request.
+        """
         if not self.connections.acquire(blocking=False):
-            self.shutdown_request(request)
-            return
+            self._evict_slowest()
+            if not self.connections.acquire(timeout=1.0):
+                self.shutdown_request(request)
+                return
         try:
             super().process_request(request, client_address)
         except Exception:
