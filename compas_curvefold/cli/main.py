@@ -5,7 +5,9 @@ Exit codes: 0 success, 1 validation failed, 2 bad input (one line
 """
 
 import argparse
+import signal
 import sys
+import threading
 
 from compas_curvefold import __version__
 from compas_curvefold.cli.cases import _cases
@@ -20,6 +22,10 @@ from compas_curvefold.errors import InputError
 from compas_curvefold.pipeline.defaults import DEFAULT_MODE
 from compas_curvefold.pipeline.defaults import MODES
 from compas_curvefold.pipeline.defaults import REFERENCE
+from compas_curvefold.pipeline.defaults import WorkBudget
+
+BUDGET = WorkBudget()
+"""The default work budget, whose caps the options name."""
 
 
 class _Formatter(argparse.ArgumentDefaultsHelpFormatter):
@@ -42,16 +48,20 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"{message}; see 'curvefold {self.prog.split()[-1]} --help'")
 
 
-def _whole_number(least, example):
-    """An argparse type: a whole number >= ``least``."""
+def _whole_number(least, example, most=None, why=""):
+    """An argparse type: a whole number in [``least``, ``most``]; ``why`` says what a larger one would cost."""
 
     def convert(text):
+        if len(text) > 40:
+            raise argparse.ArgumentTypeError(f"{text[:20]}... is not a number of a sensible size; give e.g. {example}")
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{text!r} is not a whole number; give e.g. {example}") from None
         if value < least:
             raise argparse.ArgumentTypeError(f"{value} is too small; give at least {least}")
+        if most is not None and value > most:
+            raise argparse.ArgumentTypeError(f"{value} is too large ({why}); give at most {most}")
         return value
 
     return convert
@@ -69,6 +79,8 @@ def _scale(text):
         raise argparse.ArgumentTypeError(f"{text!r} is not a scale; give e.g. 1:20 or 0.05") from None
     if not value > 0 or value != value or value == float("inf"):
         raise argparse.ArgumentTypeError(f"{text!r} is not a positive scale; give e.g. 1:20")
+    if not 1e-6 <= value <= 1e6:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a drawing scale (1:1000000 to 1000000:1); give e.g. 1:20")
     return value
 
 
@@ -98,12 +110,26 @@ def _build_parser():
             default=DEFAULT_MODE,
             help="exact: exactly developable, the creases may move; kangaroo: the paper's goals",
         )
-        p.add_argument("--divisions", type=_whole_number(2, 32), default=32, help="segments along every crease (>= 2)")
+        p.add_argument(
+            "--divisions",
+            type=_whole_number(2, 32, BUDGET.max_divisions, "finer than any fabrication tolerance"),
+            default=32,
+            help=f"segments along every crease (2 to {BUDGET.max_divisions})",
+        )
         p.add_argument(
             "--iterations",
-            type=_whole_number(1, 2000),
+            type=_whole_number(1, 2000, BUDGET.max_iterations, "the solve would run for hours"),
             default=None,
             help="generation iterations, kangaroo mode (default: 2000)",
+        )
+        p.add_argument(
+            "--max-memory",
+            type=_whole_number(64, 2048),
+            default=int(BUDGET.max_memory_mb),
+            help="refuse a solve estimated to need more memory than this, MiB ",
+        )
+        p.add_argument(
+            "--force", action="store_true", help="write into an --out that holds other files (they are kept)"
         )
         p.add_argument("--scale", type=_scale, default="1:1", help="model scale of the drawings, e.g. 1:20")
         p.add_argument(
@@ -138,41 +164,67 @@ def _build_parser():
     validate.add_argument("fold", help="an output folder, or the pattern.fold in it")
     serve = commands.add_parser("serve", help="Hops server for Grasshopper / Rhino.Compute")
     serve.add_argument("--host", default="127.0.0.1", help="address to listen on")
-    serve.add_argument("--port", type=int, default=5000, help="port to listen on")
+    serve.add_argument(
+        "--port", type=_whole_number(1, 5000, 65535, "TCP ports end at 65535"), default=5000, help="port to listen on"
+    )
     commands.add_parser("cases", help="list the built-in cases")
     add_sweep_parser(commands, _whole_number)
     return parser
 
 
+class _Terminated(Exception):
+    """SIGTERM, raised in the main thread so that staging folders and locks are removed on the way out."""
+
+
+def _terminate(signum, frame):
+    raise _Terminated()
+
+
 def main(argv=None):
     """Entry point of the ``curvefold`` command; returns the exit code."""
     parser = _build_parser()
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")  # file names that are not UTF-8
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
     try:
-        args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return 2
-        if args.command == "validate":
-            return _validate(args)
-        if args.command == "cases":
-            return _cases()
-        if args.command == "check":
-            return _check(args)
-        if args.command == "sweep":
-            return _sweep(args)
-        if args.command == "serve":
-            from compas_curvefold.grasshopper.hops.server import serve
-
-            serve(args.host, args.port)
-            return 0
-        say = _printer(args.quiet)
-        return _demo(args, say) if args.command == "demo" else _run(args, say)
+        return _command(parser, argv)
     except InputError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("error: interrupted; nothing more was written", file=sys.stderr)
+    except (KeyboardInterrupt, _Terminated):
+        print("error: interrupted; nothing was written", file=sys.stderr)
         return 2
+    except MemoryError:
+        print("error: out of memory; give fewer divisions or a smaller model", file=sys.stderr)
+        return 2
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _command(parser, argv):
+    """Parse the arguments and run the command; its exit code."""
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    if args.command == "validate":
+        return _validate(args)
+    if args.command == "cases":
+        return _cases()
+    if args.command == "check":
+        return _check(args)
+    if args.command == "sweep":
+        return _sweep(args)
+    if args.command == "serve":
+        from compas_curvefold.grasshopper.hops.server import serve
+
+        serve(args.host, args.port)
+        return 0
+    say = _printer(args.quiet)
+    return _demo(args, say) if args.command == "demo" else _run(args, say)
 
 
 if __name__ == "__main__":

@@ -19,6 +19,7 @@ LIMITS = {
         "crease_deviation_max": ("<=", 0.005),
         "design_coverage_max": ("<=", 0.01),
         "assignment_errors": ("==", 0),
+        "fold_angle_error_max": ("<=", 1e-3),
     },
     "exact": {
         "planarity_max": ("<=", 1e-10),
@@ -35,9 +36,11 @@ LIMITS = {
         "surface_gain_rms": (">=", 3.0),
         "ruling_min_ratio": (">=", 0.05),
         "self_intersections": ("==", 0),
+        "fold_angle_error_max": ("<=", 1e-6),
     },
 }
-"""The figures a result must meet, per mode: report key -> (operator, limit)."""
+"""The figures a result must meet, per mode: report key -> (operator, limit).  ``fold_angle_error_max``
+(degrees) compares the stored fold angles with those recomputed from the folded form."""
 
 
 PASSES = {

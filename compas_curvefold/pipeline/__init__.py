@@ -17,6 +17,8 @@ _PUBLIC = {
     "REFERENCE": "compas_curvefold.pipeline.defaults",
     "MODES": "compas_curvefold.pipeline.defaults",
     "DEFAULT_MODE": "compas_curvefold.pipeline.defaults",
+    "WorkBudget": "compas_curvefold.pipeline.defaults",
+    "check_budget": "compas_curvefold.pipeline.fold",
     "FoldResult": "compas_curvefold.pipeline.fold",
     "fold_result": "compas_curvefold.pipeline.fold",
     "Model": "compas_curvefold.pipeline.model",

@@ -195,6 +195,7 @@ def test_foreign_file_gets_sensible_defaults(tmp_path, result):
     report, failures = validate_fold(path)
     # without design curves nothing can be judged against the design: the file never passes
     assert report["mode"] == "kangaroo" and "design_coverage_max" in [line.split()[0] for line in failures]
+    assert "cannot judge fidelity: no design curves (curvefold:design_curves is missing or empty)" in failures
 
 
 def test_foreign_assignments_set_the_kinds(tmp_path, result):
