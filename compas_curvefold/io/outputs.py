@@ -319,6 +319,12 @@ def _write_svg(path, result):
     write_svg(path, result, scale=result.report.get("scale", 1.0))
 
 
+def _write_origami_simulator_svg(path, result):
+    from compas_curvefold.io.svg import write_origami_simulator_svg
+
+    write_origami_simulator_svg(path, result, scale=result.report.get("scale", 1.0))
+
+
 def _write_dxf(path, result):
     from compas_curvefold.io.dxf import write_dxf
 
@@ -340,13 +346,16 @@ def _write_html(path, result):
 def default_writers():
     """File name -> writer for every output of the folder, in writing order (the page inlines the preview)."""
     from compas_curvefold.io.fold import write_fold
+    from compas_curvefold.io.obj import write_obj
 
     return {
         "pattern.fold": write_fold,
         "report.json": write_report_json,
         "result.3dm": _write_result_3dm,
         "pattern.svg": _write_svg,
+        "pattern.origami-simulator.svg": _write_origami_simulator_svg,
         "pattern.dxf": _write_dxf,
+        "folded.obj": write_obj,
         "preview.png": _write_preview,
         "report.html": _write_html,
     }
