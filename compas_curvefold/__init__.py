@@ -12,7 +12,7 @@ only from the ones before it: ``geometry``, ``mesh``, ``metrics``,
 ``kangaroo``, ``exact``, ``pipeline``, ``io``, ``grasshopper``, ``cli``.
 """
 
-import importlib
+from compas_curvefold._lazy import lazy_names
 
 __version__ = "0.1.0"
 
@@ -36,16 +36,4 @@ _PUBLIC = {
 __all__ = sorted(_PUBLIC) + ["__version__"]
 
 
-def __getattr__(name):
-    """Import a public name on first use (PEP 562)."""
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'compas_curvefold' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    """The public names with the module's own."""
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = lazy_names(globals(), _PUBLIC, ())

@@ -6,7 +6,7 @@ has installed.  Names are imported when first used: a component pays only for
 what it touches.
 """
 
-import importlib
+from compas_curvefold._lazy import lazy_names
 
 _PUBLIC = {
     "exchange": "compas_curvefold.grasshopper.exchange",
@@ -27,12 +27,4 @@ _PUBLIC = {
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name):
-    """Import a name of the stable surface on first use (PEP 562)."""
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'compas_curvefold.grasshopper' has no attribute {name!r}")
-    module = importlib.import_module(module)
-    value = module if name == "exchange" else getattr(module, name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = lazy_names(globals(), _PUBLIC, ("exchange",))

@@ -189,6 +189,24 @@ def _control(control, history, solver, iteration):
         control(iteration, {key: values[-1] for key, values in history.items()}, solver.x)
 
 
+def _after_step(solver, moves, i, recorded, history, monitor, best, control, progress, tick, total):
+    """What follows iteration ``i`` of :func:`run` and :func:`zombie`; False when the solve must stop.
+
+    A recorded iteration is appended to the history and offered to the
+    best-state keeper (which stops a solve gone astray); then the schedule may
+    change the strengths and the progress callback hears every ``tick``.
+    """
+    if recorded:
+        history["iteration"].append(i + 1)
+        _record(history, solver, moves, monitor)
+        if not best.offer(history, solver.x, i + 1):
+            return False
+    _control(control, history, solver, i + 1)
+    if progress is not None and (i + 1) % tick == 0:
+        progress(i + 1, total)
+    return True
+
+
 def run(
     solver,
     iterations,
@@ -244,14 +262,9 @@ def run(
         for r in ramps:
             r.goal.strength = r.strength(i)
         a = solver.step()
-        if i % record_every == 0 or i == iterations - 1:
-            history["iteration"].append(i + 1)
-            _record(history, solver, a, monitor)
-            if not best.offer(history, solver.x, i + 1):
-                break
-        _control(control, history, solver, i + 1)
-        if progress is not None and (i + 1) % tick == 0:
-            progress(i + 1, iterations)
+        recorded = i % record_every == 0 or i == iterations - 1
+        if not _after_step(solver, a, i, recorded, history, monitor, best, control, progress, tick, iterations):
+            break
     return best.result(solver, i + 1, False, history)
 
 
@@ -286,14 +299,9 @@ def zombie(
     i = 0
     for i in range(max_iterations):
         a = solver.step()
-        if i % record_every == 0:
-            history["iteration"].append(i + 1)
-            _record(history, solver, a, monitor)
-            if not best.offer(history, solver.x, i + 1):
-                break
-        _control(control, history, solver, i + 1)
-        if progress is not None and (i + 1) % tick == 0:
-            progress(i + 1, max_iterations)
+        recorded = i % record_every == 0
+        if not _after_step(solver, a, i, recorded, history, monitor, best, control, progress, tick, max_iterations):
+            break
         if i % 10 == 9 and solver.movement() < threshold:
             converged = True
             break

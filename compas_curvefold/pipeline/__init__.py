@@ -4,7 +4,7 @@ Names are imported when first used (PEP 562), so importing
 :mod:`compas_curvefold.pipeline.defaults` alone stays free of numpy and scipy.
 """
 
-import importlib
+from compas_curvefold._lazy import lazy_names
 
 _PUBLIC = {
     "DATA": "compas_curvefold.pipeline.cases",
@@ -29,16 +29,4 @@ _PUBLIC = {
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name):
-    """Import a public name on first use (PEP 562); submodules import as usual."""
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'compas_curvefold.pipeline' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    """The public names with the module's own."""
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = lazy_names(globals(), _PUBLIC, ())

@@ -15,6 +15,7 @@ from compas_curvefold.cli.run import solve_notes
 from compas_curvefold.geometry.nurbs import interpolate_curve
 from compas_curvefold.geometry.surfaces import HyparSurface
 from compas_curvefold.io.html import curve_count
+from compas_curvefold.io.outputs import MANIFEST
 from compas_curvefold.io.outputs import default_writers
 from compas_curvefold.io.rhino.write import write_case_3dm
 from compas_curvefold.io.rhino.write import write_model
@@ -369,7 +370,7 @@ def test_kangaroo_on_a_flat_target_writes_flat_creases_and_says_how_it_stopped(t
     out = tmp_path / "flat"
     code = main(["run", str(path), "--mode", "kangaroo", "--divisions", "6", "--iterations", "50", "--out", str(out)])
     text = capsys.readouterr().out
-    assert code in (0, 1) and sorted(os.listdir(out)) == sorted(default_writers())
+    assert code in (0, 1) and sorted(os.listdir(out)) == sorted([*default_writers(), MANIFEST])
     fold = json.loads((out / "pattern.fold").read_text())
     assert "F" in fold["edges_assignment"], "creases that stay flat are F"
     report = json.loads((out / "report.json").read_text())
