@@ -111,7 +111,7 @@ def test_kangaroo_on_a_planar_target_draws_its_flat_creases(tmp_path):
     out = tmp_path / "out"
     process = curvefold("run", source, "--out", out, "--mode", "kangaroo", "--divisions", "6", "--iterations", "50")
     assert process.returncode in (0, 1) and "Traceback" not in process.stderr, process.stderr
-    svg = (out / "pattern.svg").read_text()
+    svg = (out / "pattern.origami-simulator.svg").read_text()
     assert 'data-assignment="F"' in svg and "#ffff00" in svg
     assert "RULINGS" in (out / "pattern.dxf").read_text()
 

@@ -84,7 +84,9 @@ def test_a_fifo_is_bad_input_without_blocking(tmp_path, capsys):
 
 
 def _failures(capsys):
-    return [line.split()[1] for line in capsys.readouterr().out.splitlines() if line.strip().startswith("FAIL")]
+    prefix = "limit not met: "
+    lines = [line.strip() for line in capsys.readouterr().out.splitlines()]
+    return [line[len(prefix) :].split()[0] for line in lines if line.startswith(prefix)]
 
 
 def test_zeroed_fold_angles_fail_as_a_limit(source, tmp_path, capsys):

@@ -145,7 +145,7 @@ def test_sigterm_removes_the_staging_folder_and_the_lock(tmp_path):
     )
     try:
         for line in process.stdout:
-            if "creases" in line:
+            if "curves:" in line:
                 break
         assert [n for n in os.listdir(tmp_path) if "staging" in n], "the run stages before it solves"
         process.send_signal(signal.SIGTERM)

@@ -31,9 +31,10 @@ def design_ratio(name, divisions):
 
 
 def test_the_initial_ratio_is_kangaroos_hand_tuned_one_on_the_reference_and_follows_the_design():
-    assert design_ratio(REFERENCE, 32) == pytest.approx(1500.0, rel=0.01)
+    tuned = "hypar-arcs"  # the case Kangaroo's strengths were tuned on by hand
+    assert design_ratio(tuned, 32) == pytest.approx(1500.0, rel=0.01)
     # a quad's gap scales with its length along the creases (its rulings do not shorten): ratio ~ divisions
-    assert design_ratio(REFERENCE, 64) / design_ratio(REFERENCE, 32) == pytest.approx(2.0, rel=0.1)
+    assert design_ratio(tuned, 64) / design_ratio(tuned, 32) == pytest.approx(2.0, rel=0.1)
     # a developable target barely needs OnCurve: its untouched quads are nearly planar already
     assert design_ratio("cylinder-waves", 32) > 100 * design_ratio(REFERENCE, 32)
 

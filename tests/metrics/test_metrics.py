@@ -413,6 +413,7 @@ def test_check_limits_lines():
         "flat_overlaps 2 != 0",
         "crease_deviation_max nan > 0.005",
         "design_coverage_max cannot be judged (no design curves, no target surface or a planar design)",
+        "fold_angle_error_max cannot be judged (no design curves, no target surface or a planar design)",
     ]
     assert len(metrics.check_limits({}, "exact")) == len(metrics.LIMITS["exact"])  # nothing to judge: nothing passes
     with pytest.raises(InputError, match="unknown mode"):

@@ -79,11 +79,10 @@ def test_a_failed_run_is_a_row_with_its_error_ranked_last(model):
 def test_fidelity_against_a_flat_sheet_compares_the_design_to_its_plane(model):
     result = fold(model, divisions=8, mode="exact")
     ratio = flat_sheet_fidelity(result)
-    points = np.concatenate(result.design_curves)
     assert ratio > 1.0  # the fold stays closer to the design than a flat sheet
-    result.report["crease_deviation_rms"] *= 2.0
-    assert flat_sheet_fidelity(result) == pytest.approx(ratio / 2.0)
-    assert points.shape[1] == 3
+    assert ratio == result.report["fidelity_gain_rms"]  # the harness's figure, one definition
+    result.report["fidelity_gain_rms"] = None  # a result that cannot be judged ranks last
+    assert flat_sheet_fidelity(result) == 0.0
 
 
 def small_runs():
