@@ -133,7 +133,7 @@ class _Solver:
         return x, float(np.abs(c).max(initial=0.0))
 
     def corrected(self, x, correct, bound):
-        """x brought back onto the constraints: second-order corrections, then projection steps if need be.
+        """Positions brought back onto the constraints: second-order corrections, then projection steps if need be.
 
         Returns the positions and their largest scaled residual (infinite,
         without projection steps, when the corrections stall at an objective

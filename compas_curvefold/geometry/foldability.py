@@ -92,6 +92,7 @@ class Span:
     note: str = ""
 
     def as_dict(self):
+        """Plain data for ``report.json``."""
         return {
             "start": float(self.start),
             "end": float(self.end),
@@ -186,6 +187,7 @@ class CreaseCheck:
     kg_mismatch_median: float = float("nan")
 
     def as_dict(self):
+        """Plain data for ``report.json``."""
         return {
             "index": self.index,
             "name": self.name,
@@ -245,6 +247,7 @@ class StripCheck:
     ruling_share: float = 1.0
 
     def as_dict(self):
+        """Plain data for ``report.json``."""
         return {
             "first": self.first,
             "gap_min": float(self.gap_min),

@@ -24,11 +24,16 @@ import json
 import os
 import stat
 import uuid
+from typing import Any
+from typing import Dict
+from typing import List
+from typing import Tuple
 
 import numpy as np
 
 from compas_curvefold import __version__
 from compas_curvefold._json import json_ready
+from compas_curvefold._types import PathLike
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.nurbs import NurbsSurfaceData
 from compas_curvefold.geometry.surfaces import NurbsTargetSurface
@@ -380,7 +385,7 @@ def _result_from_document(document, path):
     )
 
 
-def read_fold(path):
+def read_fold(path: PathLike) -> FoldResult:
     """Read a FOLD file into a FoldResult.
 
     Files from other tools need a crease-pattern frame (2D or 3D
@@ -407,7 +412,7 @@ def read_fold(path):
     return _result_from_document(_load_document(path), os.fspath(path))
 
 
-def validate_fold(path):
+def validate_fold(path: PathLike) -> Tuple[Dict[str, Any], List[str]]:
     """Re-measure a FOLD file from its contents alone and judge it against the limits of its mode.
 
     The baseline of ``planarity_gain`` is the untouched strip mesh rebuilt

@@ -15,10 +15,17 @@ import os
 import shutil
 import tempfile
 import time
+from typing import Callable
+from typing import Dict
+from typing import List
+from typing import Optional
+from typing import Sequence
 
 from compas_curvefold import __version__
+from compas_curvefold._types import PathLike
 from compas_curvefold.errors import InputError
 from compas_curvefold.io.report_json import write_report_json
+from compas_curvefold.pipeline.fold import FoldResult
 
 MANIFEST = ".curvefold-manifest.json"
 """The file in every output folder that lists what curvefold wrote there."""
@@ -140,6 +147,7 @@ class OutputFolder:
         self._locked = False
 
     def __enter__(self):
+        """Check and lock the folder and make the staging folder; the folder object."""
         check_output_dir(self.out_dir, self.inputs, self.force)
         parent = os.path.dirname(self.out_dir)
         lock = _lock_path(self.out_dir)
@@ -170,6 +178,7 @@ class OutputFolder:
         return self
 
     def __exit__(self, *exc):
+        """Remove the staging folder (what was not committed) and the lock."""
         self._release()
         return False
 
@@ -275,7 +284,14 @@ def _replace_folder(staging, out_dir):
     shutil.rmtree(previous, ignore_errors=True)
 
 
-def write_outputs(result, out_dir, writers=None, inputs=(), force=False, progress=None):
+def write_outputs(
+    result: FoldResult,
+    out_dir: PathLike,
+    writers: Optional[Dict[str, Callable]] = None,
+    inputs: Sequence[PathLike] = (),
+    force: bool = False,
+    progress: Optional[Callable[[str, float], None]] = None,
+) -> List[str]:
     """Write the output folder (DESIGN.md §4) as one commit (module docstring).
 
     Parameters

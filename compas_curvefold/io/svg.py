@@ -1,4 +1,4 @@
-"""The flat pattern as SVG at true physical size: one drawing for people and plotters, one for Origami Simulator.
+r"""The flat pattern as SVG at true physical size: one drawing for people and plotters, one for Origami Simulator.
 
 ``pattern.svg`` (:func:`write_svg`) is for people and plotters: opaque lines in
 the origami diagram convention (``LINE_STYLES``: mountain red dash-dot, valley
@@ -11,7 +11,7 @@ bar.  Its user unit is the millimetre.
 Origami Simulator's import convention.  Colours: boundary ``#000000``, mountain
 ``#ff0000``, valley ``#0000ff``, facets ``#ffff00`` (the rulings, whatever their
 small fold angle's sign, and crease edges assigned ``F``).  Every fold line
-carries ``opacity`` = \\|fold angle\\| / 180 and ``stroke-opacity="1"``, which
+carries ``opacity`` = \|fold angle\| / 180 and ``stroke-opacity="1"``, which
 Origami Simulator multiplies into the target angle.
 
 Structure of the Origami Simulator file, chosen so that the import is exact and

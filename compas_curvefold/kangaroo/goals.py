@@ -78,6 +78,7 @@ class Anchor(Goal):
         self.targets = np.asarray(targets, dtype=float).reshape(-1, 1, 3)
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         return self.targets - x[self.indices], self.weight()
 
 
@@ -102,6 +103,7 @@ class OnCurve(Goal):
         self._segments = None
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         p = x[self.indices[:, 0]]
         foot, _, self._segments = self.curves.track(p, self.curve_of, hint=self._segments)
         return (foot - p)[:, None, :], self.weight()
@@ -119,6 +121,7 @@ class OnPlane(Goal):
         self.normal = n / np.linalg.norm(n)
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         p = x[self.indices]
         return -_dot(p - self.origin, self.normal)[..., None] * self.normal, self.weight()
 
@@ -153,10 +156,12 @@ class Planarize(Goal):
         return np.where(ok[:, None], gap, 0.0)
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         half = 0.5 * self.gaps(x)
         return np.stack([half, -half, half, -half], axis=1), self.weight()
 
     def residual(self, x):
+        """Largest violation of the goal at ``x``, in its own units (see :meth:`Goal.residual`)."""
         g = self.gaps(x)
         return float(np.linalg.norm(g, axis=1).max()) if len(g) else 0.0
 
@@ -181,6 +186,7 @@ class EqualLength(Goal):
         _, self.groups = np.unique(groups, return_inverse=True)
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         p = x[self.indices]
         d = p[:, 1] - p[:, 0]
         length = np.linalg.norm(d, axis=1)
@@ -199,9 +205,11 @@ class Length(Goal):
         self.rest = np.asarray(rest_lengths, dtype=float)
 
     def weight(self):
+        """Kangaroo's weight per particle: Length's is twice its strength."""
         return np.full(self.indices.shape, 2.0 * self.strength)
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         p = x[self.indices]
         d = p[:, 1] - p[:, 0]
         length = np.linalg.norm(d, axis=1)
@@ -233,6 +241,7 @@ class Hinge(Goal):
         self.rest = np.broadcast_to(np.asarray(rest_angle, dtype=float), (len(self.indices),)).copy()
 
     def moves(self, x):
+        """Moves ``(k, p, 3)`` and weights ``(k, p)`` of every instance at positions ``x`` (see :meth:`Goal.moves`)."""
         p = x[self.indices]
         v01 = p[:, 1] - p[:, 0]
         v02 = p[:, 2] - p[:, 0]
@@ -263,5 +272,6 @@ class Hinge(Goal):
         return m, self.weight()
 
     def residual(self, x):
+        """Largest violation of the goal at ``x``, in its own units (see :meth:`Goal.residual`)."""
         err = hinge_angles(x, self.indices) - self.rest
         return float(np.abs(err).max()) if len(err) else 0.0

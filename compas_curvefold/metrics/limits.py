@@ -7,6 +7,10 @@ sheet to follow the design and the target at least three times closer than a
 flat sheet on the design's best-fit plane does (DESIGN.md §3).
 """
 
+from typing import Any
+from typing import Dict
+from typing import List
+
 from compas_curvefold.errors import InputError
 
 LIMITS = {
@@ -53,7 +57,7 @@ PASSES = {
 _NEGATION = {">=": "<", "<=": ">", "==": "!="}
 
 
-def check_limits(report, mode):
+def check_limits(report: Dict[str, Any], mode: str) -> List[str]:
     """The figures of a report that fail the limits of a mode.
 
     Parameters

@@ -29,6 +29,7 @@ states.
 import os
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 from typing import Callable
 from typing import Optional
 
@@ -39,6 +40,9 @@ from compas_curvefold.geometry.construct import construct_pleat
 from compas_curvefold.geometry.construct import midline_surface
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.pipeline.defaults import REFERENCE
+
+if TYPE_CHECKING:  # for annotations only: the model module reads files through io
+    from compas_curvefold.pipeline.model import Model
 
 DATA = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
 """The folder of the built-in case files, ``compas_curvefold/data`` (in a source tree a link to ``data/``)."""
@@ -205,7 +209,7 @@ def case_path(name):
     return os.path.join(DATA, _case(name).filename)
 
 
-def built_in_case(name=REFERENCE):
+def built_in_case(name: str = REFERENCE) -> "Model":
     """The model of a built-in case, read from its shipped .3dm file like ``curvefold run`` does."""
     from compas_curvefold.pipeline.model import model_from_3dm
 

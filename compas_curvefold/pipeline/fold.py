@@ -9,7 +9,9 @@ creases, build the strip mesh, develop it, unfold it, measure it);
 import time
 from dataclasses import dataclass
 from dataclasses import field
+from typing import TYPE_CHECKING
 from typing import Any
+from typing import Callable
 from typing import Dict
 from typing import List
 from typing import Optional
@@ -35,6 +37,9 @@ from compas_curvefold.metrics.measures import fold_angles
 from compas_curvefold.pipeline.defaults import DEFAULT_MODE
 from compas_curvefold.pipeline.defaults import MODES
 from compas_curvefold.pipeline.defaults import WorkBudget
+
+if TYPE_CHECKING:  # for annotations only: the model module reads files through io
+    from compas_curvefold.pipeline.model import Model
 
 
 @dataclass
@@ -244,15 +249,15 @@ def _exact_stages(untouched, curves, surface, exact_settings, tell):
 
 
 def fold(
-    model,
-    divisions=32,
-    mode=DEFAULT_MODE,
-    develop_settings=None,
-    unfold_settings=None,
-    progress=None,
-    exact_settings=None,
-    budget=None,
-):
+    model: "Model",
+    divisions: int = 32,
+    mode: str = DEFAULT_MODE,
+    develop_settings: Optional[DevelopSettings] = None,
+    unfold_settings: Optional[UnfoldSettings] = None,
+    progress: Optional[Callable[[str, int, int], None]] = None,
+    exact_settings: Optional[ExactSettings] = None,
+    budget: Optional[WorkBudget] = None,
+) -> FoldResult:
     """Run the pipeline on a model.
 
     Parameters

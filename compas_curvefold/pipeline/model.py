@@ -6,11 +6,14 @@ from dataclasses import field
 from typing import Any
 from typing import List
 from typing import Optional
+from typing import Sequence
 
 import numpy as np
 
+from compas_curvefold._types import PathLike
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.pattern import CreasePattern
 from compas_curvefold.geometry.pattern import flow_along_surface
 
 
@@ -38,7 +41,9 @@ class Model:
     found: List[str] = field(default_factory=list)
 
 
-def model_from_pattern(surface, pattern, name="pattern", units="Meters", found=()):
+def model_from_pattern(
+    surface: Any, pattern: CreasePattern, name: str = "pattern", units: str = "Meters", found: Sequence[str] = ()
+) -> Model:
     """A model from a 2D crease pattern flowed onto a target surface (FlowAlongSrf).
 
     Parameters
@@ -54,7 +59,7 @@ def model_from_pattern(surface, pattern, name="pattern", units="Meters", found=(
     return Model(flow_along_surface(pattern, surface), surface, units, name, list(found))
 
 
-def model_from_3dm(path, surface_layer="surface", crease_layer="creases"):
+def model_from_3dm(path: PathLike, surface_layer: str = "surface", crease_layer: str = "creases") -> Model:
     """A model from a .3dm file: the target surface and crease curves (DESIGN.md §4 "Input .3dm")."""
     from compas_curvefold.geometry.nurbs import NurbsCurve
     from compas_curvefold.geometry.surfaces import NurbsTargetSurface

@@ -372,6 +372,7 @@ class HopsServer(ThreadingHTTPServer):
             raise
 
     def process_request_thread(self, request, client_address):
+        """Serve one connection in its worker thread, then release its slot."""
         try:
             super().process_request_thread(request, client_address)
         finally:

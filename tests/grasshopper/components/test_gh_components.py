@@ -299,7 +299,8 @@ def test_export_refuses_a_folder_holding_a_users_file_and_leaves_it(gh, chain, t
     again = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "a"), formats=["fold"], write=True)
     assert again.component.errors() == [] and [Path(p).name for p in again["files"]] == ["pattern.fold"]
     rewritten = gh.run("CF_Export", folded=folded, flat=flat, folder=str(tmp_path / "a"), formats=["svg"], write=True)
-    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == sorted([MANIFEST, "pattern.origami-simulator.svg", "pattern.svg"])
+    expected = [MANIFEST, "pattern.origami-simulator.svg", "pattern.svg"]
+    assert sorted(p.name for p in (tmp_path / "a").iterdir()) == sorted(expected)
     assert rewritten.component.errors() == []
 
 
