@@ -11,7 +11,13 @@ PACKAGE = pathlib.Path(compas_curvefold.__file__).parent
 # and the RhinoCommon/rhino3dm conversion layer it uses import only geometry, and come before the
 # pipeline, which reads models with them; every other io module writes results, after the pipeline.
 LAYERS = [
-    ("compas_curvefold.errors", "compas_curvefold._types", "compas_curvefold._json", "compas_curvefold._lazy"),
+    (
+        "compas_curvefold.errors",
+        "compas_curvefold._types",
+        "compas_curvefold._json",
+        "compas_curvefold._lazy",
+        "compas_curvefold._settings",
+    ),
     ("compas_curvefold.geometry",),
     ("compas_curvefold.mesh",),
     ("compas_curvefold.metrics",),

@@ -1,15 +1,15 @@
 """Settings and result of the exact solve."""
 
-from dataclasses import asdict
 from dataclasses import dataclass
 
 import numpy as np
 
+from compas_curvefold._settings import Settings
 from compas_curvefold.errors import InputError
 
 
 @dataclass
-class ExactSettings:
+class ExactSettings(Settings):
     """Tolerances, weights and limits of the exact solve.
 
     Attributes
@@ -132,15 +132,11 @@ class ExactSettings:
 
     def check(self):
         """Raise InputError on settings no solve can use."""
-        positive = ("planarity_tol", "angle_tol", "optimise_tol", "objective_tol", "step_tol", "crease", "damping")
-        for name in positive:
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value > 0):
-                raise InputError(f"{name} is {value}; give a finite value > 0")
-        for name in ("slide", "fairness", "surface", "fold", "spacing", "regularisation"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value >= 0):
-                raise InputError(f"{name} is {value}; give a finite value >= 0")
+        self.require(
+            ("planarity_tol", "angle_tol", "optimise_tol", "objective_tol", "step_tol", "crease", "damping"),
+            strict=True,
+        )
+        self.require(("slide", "fairness", "surface", "fold", "spacing", "regularisation"))
         if not 0.0 <= self.fold_min < 90.0:
             raise InputError(f"fold_min is {self.fold_min} degrees; give an angle from 0 to 90 degrees")
         if not 0.0 <= self.spacing_min < 1.0:
@@ -149,20 +145,13 @@ class ExactSettings:
             raise InputError(f"pleat is {self.pleat} degrees; give a strip tilt from 0 to 60 degrees")
         if not all(0.0 < tilt < 60.0 for tilt in self.fold_starts):
             raise InputError(f"fold_starts are {self.fold_starts} degrees; give strip tilts from 0 to 60 degrees")
-        if int(self.homotopy) < 1:
-            raise InputError(f"homotopy is {self.homotopy} steps; give at least 1")
+        self.require_count("homotopy", 1, "steps")
         if not 0.0 <= self.folded_fold_min < 90.0 or not 0.0 < self.fold_max <= 180.0:
             raise InputError("folded_fold_min and fold_max are angles; give 0-90 and 0-180 degrees")
         if not 0.0 <= self.convexity < 1.0:
             raise InputError(f"convexity is {self.convexity}; give a sine from 0 to 1")
-        if int(self.coarsest) < 3:
-            raise InputError(f"coarsest is {self.coarsest} divisions; give at least 3")
-        if int(self.max_iterations) < 1:
-            raise InputError(f"max_iterations is {self.max_iterations}; give at least 1")
-
-    def as_dict(self):
-        """JSON-ready settings."""
-        return asdict(self)
+        self.require_count("coarsest", 3, "divisions")
+        self.require_count("max_iterations", 1, "")
 
 
 @dataclass

@@ -26,13 +26,13 @@ grown tenfold past the best so far, and returns the last state before it
 """
 
 import time
-from dataclasses import asdict
 from dataclasses import dataclass
 from dataclasses import replace
 from typing import Optional
 
 import numpy as np
 
+from compas_curvefold._settings import Settings
 from compas_curvefold.errors import InputError
 from compas_curvefold.geometry.curves import CurveSet
 from compas_curvefold.kangaroo import goals
@@ -48,7 +48,7 @@ from compas_curvefold.metrics.measures import face_planarity
 
 
 @dataclass
-class DevelopSettings:
+class DevelopSettings(Settings):
     """Strengths and iterations of the generation solve (Kangaroo units: weights).
 
     Attributes
@@ -96,18 +96,10 @@ class DevelopSettings:
 
     def check(self):
         """Raise InputError on settings no solve can use (call on resolved settings)."""
-        if int(self.iterations) < 1:
-            raise InputError(f"iterations is {self.iterations}; give at least 1")
-        for name in ("planarize_start", "planarize_end", "on_curve", "equal_length", "anchor"):
-            value = getattr(self, name)
-            if not np.isfinite(value) or value < 0:
-                raise InputError(f"{name} strength is {value}; strengths are finite and >= 0")
+        self.require_count("iterations", 1, "")
+        self.require(("planarize_start", "planarize_end", "on_curve", "equal_length", "anchor"))
         if not 0.0 <= self.damping <= 1.0:
             raise InputError(f"damping is {self.damping}; give a value between 0 and 1")
-
-    def as_dict(self):
-        """JSON-ready settings."""
-        return asdict(self)
 
 
 @dataclass

@@ -25,12 +25,11 @@ run counter-clockwise (the FOLD convention).
 """
 
 import time
-from dataclasses import asdict
 from dataclasses import dataclass
 
 import numpy as np
 
-from compas_curvefold.errors import InputError
+from compas_curvefold._settings import Settings
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.curves import CurveSet
 from compas_curvefold.kangaroo import goals
@@ -46,7 +45,7 @@ from compas_curvefold.metrics.measures import edge_length_drift
 
 
 @dataclass
-class UnfoldSettings:
+class UnfoldSettings(Settings):
     """Strengths and stopping rule of the unfolding solve.
 
     Attributes
@@ -80,16 +79,8 @@ class UnfoldSettings:
 
     def check(self):
         """Raise InputError on settings no solve can use."""
-        for name in ("on_plane", "length", "hinge", "on_curve", "outward", "threshold"):
-            value = getattr(self, name)
-            if not np.isfinite(value) or value < 0:
-                raise InputError(f"{name} is {value}; give a finite value >= 0")
-        if int(self.max_iterations) < 10:
-            raise InputError(f"max_iterations is {self.max_iterations}; give at least 10")
-
-    def as_dict(self):
-        """JSON-ready settings."""
-        return asdict(self)
+        self.require(("on_plane", "length", "hinge", "on_curve", "outward", "threshold"))
+        self.require_count("max_iterations", 10, "")
 
 
 @dataclass
