@@ -15,6 +15,7 @@ import os
 import shutil
 import tempfile
 import time
+from functools import partial
 from typing import Callable
 from typing import Dict
 from typing import List
@@ -329,24 +330,6 @@ def _write_result_3dm(path, result):
     write_result_3dm(path, result, surface_data=surface)
 
 
-def _write_svg(path, result):
-    from compas_curvefold.io.svg import write_svg
-
-    write_svg(path, result, scale=result.report.get("scale", 1.0))
-
-
-def _write_origami_simulator_svg(path, result):
-    from compas_curvefold.io.svg import write_origami_simulator_svg
-
-    write_origami_simulator_svg(path, result, scale=result.report.get("scale", 1.0))
-
-
-def _write_dxf(path, result):
-    from compas_curvefold.io.dxf import write_dxf
-
-    write_dxf(path, result, scale=result.report.get("scale", 1.0))
-
-
 def _write_preview(path, result):
     from compas_curvefold.io.preview import write_preview_png
 
@@ -359,18 +342,33 @@ def _write_html(path, result):
     write_report_html(path, result, images=("preview.png",))
 
 
-def default_writers():
-    """File name -> writer for every output of the folder, in writing order (the page inlines the preview)."""
+def default_writers(scale=1.0):
+    """File name -> ``writer(path, result)`` for every output of the folder, in writing order.
+
+    Parameters
+    ----------
+    scale : float
+        Model scale of the drawings (``pattern.svg``, the Origami Simulator SVG and
+        ``pattern.dxf``): 0.05 draws at 1:20.
+
+    Returns
+    -------
+    dict of str -> callable
+        The page comes last: it inlines the preview.
+    """
+    from compas_curvefold.io.dxf import write_dxf
     from compas_curvefold.io.fold import write_fold
     from compas_curvefold.io.obj import write_obj
+    from compas_curvefold.io.svg import write_origami_simulator_svg
+    from compas_curvefold.io.svg import write_svg
 
     return {
         "pattern.fold": write_fold,
         "report.json": write_report_json,
         "result.3dm": _write_result_3dm,
-        "pattern.svg": _write_svg,
-        "pattern.origami-simulator.svg": _write_origami_simulator_svg,
-        "pattern.dxf": _write_dxf,
+        "pattern.svg": partial(write_svg, scale=scale),
+        "pattern.origami-simulator.svg": partial(write_origami_simulator_svg, scale=scale),
+        "pattern.dxf": partial(write_dxf, scale=scale),
         "folded.obj": write_obj,
         "preview.png": _write_preview,
         "report.html": _write_html,
