@@ -7,10 +7,10 @@ Kangaroo's Planarize (ramped up), OnCurve, EqualLength and Anchor goals, as in t
         creases: Crease curves on the target surface, any order and orientation.
         divisions: Segments along every crease (default 32).
         iterations: Solver iterations (default 2000).
-        planarize: Planarize strength at the end of its ramp (default 100).
-        planarize_start: Planarize strength at the first iteration (default 0.1).
+        planarize: Planarize strength at the end of its ramp (default 3000 x (divisions / 32)^2, adapted to the design).
+        planarize_start: Planarize strength at the first iteration (default 3 x (divisions / 32)^2).
         ramp: Iterations over which Planarize slides up (default half the iterations).
-        on_curve: OnCurve strength (default 1).
+        on_curve: OnCurve strength (default 2).
         equal_length: EqualLength strength (default 1).
         anchor: Anchor strength on the crease ends (default 10000).
         mode: Solve mode (default exact).

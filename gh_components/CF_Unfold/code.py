@@ -6,10 +6,10 @@ Kangaroo's OnPlane, Length, Hinge and OnCurve goals with the Zombie solver, as i
     Args:
         folded: Folded strip mesh from Developable Strips.
         on_plane: OnPlane strength (default 1).
-        length: Length strength (default 100).
+        length: Length strength (default 10).
         hinge: Hinge strength (default 1).
         on_curve: OnCurve strength pulling the boundary outward (default 0.01).
-        threshold: Zombie threshold, relative to the squared diagonal (default 1e-20).
+        threshold: Zombie threshold, relative to the squared diagonal (default 1e-15).
         max_iterations: Most Zombie iterations (default 20000).
         mode: Solve mode (default: the folded mesh's mode).
     Returns:

@@ -1,0 +1,37 @@
+"""The components document the defaults the settings classes have (no drift between the two)."""
+
+import json
+import shutil
+from pathlib import Path
+
+from compas_curvefold.grasshopper.docs import documented_defaults
+from compas_curvefold.grasshopper.docs import stale_defaults
+from compas_curvefold.kangaroo.unfold import UnfoldSettings
+
+GH_COMPONENTS = Path(__file__).resolve().parents[2] / "gh_components"
+
+
+def test_every_documented_default_is_the_settings_default():
+    assert stale_defaults(GH_COMPONENTS) == []
+
+
+def test_a_stale_default_is_found_and_rewritten(tmp_path):
+    copy = tmp_path / "gh_components"
+    shutil.copytree(GH_COMPONENTS, copy)
+    metadata = copy / "CF_Unfold" / "metadata.json"
+    data = json.loads(metadata.read_text())
+    length = next(p for p in data["ghpython"]["inputParameters"] if p["name"] == "length")
+    length["description"] = "Length strength (default 100)."
+    metadata.write_text(json.dumps(data, indent=4))
+    assert [line.split(":")[0] for line in stale_defaults(copy, write=True)] == ["CF_Unfold/metadata.json"]
+    assert stale_defaults(copy) == []
+    rewritten = json.loads(metadata.read_text())
+    length = next(p for p in rewritten["ghpython"]["inputParameters"] if p["name"] == "length")
+    assert f"(default {UnfoldSettings().length:g})" in length["description"]
+
+
+def test_the_documented_inputs_exist_on_the_components():
+    for component, defaults in documented_defaults().items():
+        data = json.loads((GH_COMPONENTS / component / "metadata.json").read_text())
+        names = {p["name"] for p in data["ghpython"]["inputParameters"]}
+        assert set(defaults) <= names, component
