@@ -1,4 +1,10 @@
-"""The objective of the exact solve: closeness to the design curves, sliding, fairness, bounds, the target surface."""
+"""The objective of the exact solve, one class per term: its residuals and their analytic Jacobian.
+
+Every term is called as ``term(x)`` -> residuals ``(p,)`` and Jacobian ``(p, 3n)``
+csr (``jacobian=False``: the residuals alone) at scaled positions ``x`` ``(n, 3)``;
+:class:`Objective` stacks them in a fixed order.  A new term is one new class and
+one line in :meth:`Objective.__init__`.
+"""
 
 import numpy as np
 import scipy.sparse as sp
@@ -37,8 +43,172 @@ def _second_differences(mesh):
     )
 
 
+class CreaseVertices:
+    """Every crease vertex's distance to the tangent line of its design curve at its foot point (ends pinned).
+
+    Re-linearised at every call, so vertices slide along their curves; the
+    foot search starts where the previous call found it.
+    """
+
+    def __init__(self, mesh, curves, rest, weight):
+        self.curves, self.curve_of, self.rest, self.weight = curves, mesh.vertex_curve, rest, weight
+        self.n = len(rest)
+        self.pinned = np.zeros(self.n, dtype=bool)
+        self.pinned[mesh.end_vertices()] = True
+        self._hint = None
+        self._assemble = _Assembler()
+        self.rest_tangents = self._feet(rest)[1]
+
+    def _feet(self, points):
+        foot, _, segment = self.curves.track(points, self.curve_of, self._hint)
+        self._hint = segment
+        return foot, self.curves.tangents(segment)
+
+    def __call__(self, x, jacobian=True):
+        """Residuals (3n,) and Jacobian (3n, 3n): the normal projector of each vertex's offset from its foot."""
+        foot, t = self._feet(x)
+        t[self.pinned] = 0.0
+        foot[self.pinned] = self.rest[self.pinned]
+        projector = _normal_projectors(t)
+        r = self.weight * np.einsum("nij,nj->ni", projector, x - foot).ravel()
+        if not jacobian:
+            return r
+        rows = np.repeat(np.arange(3 * self.n), 3)
+        cols = np.repeat(_vertex_columns(np.arange(self.n)), 3, axis=0).ravel()
+        return r, self._assemble("vertices", rows, cols, self.weight * projector.ravel(), (3 * self.n, 3 * self.n))
+
+
+class CreaseChords:
+    """Every crease edge's midpoint onto its curve's tangent line: a long edge cannot cut across a bend."""
+
+    def __init__(self, mesh, curves, weight):
+        self.curves, self.weight, self.n = curves, weight, len(mesh.vertices)
+        self.edges, _ = mesh.curve_edges()
+        self.curve_of = mesh.vertex_curve[self.edges[:, 0]]
+        self._hint = None
+        self._assemble = _Assembler()
+
+    def __call__(self, x, jacobian=True):
+        """Residuals (3 e_c,) and Jacobian (3 e_c, 3n): half the midpoint's projector on either end."""
+        midpoint = 0.5 * (x[self.edges[:, 0]] + x[self.edges[:, 1]])
+        foot, _, segment = self.curves.track(midpoint, self.curve_of, self._hint)
+        self._hint = segment
+        projector = _normal_projectors(self.curves.tangents(segment))
+        r = self.weight * np.einsum("nij,nj->ni", projector, midpoint - foot).ravel()
+        if not jacobian:
+            return r
+        e = len(self.edges)
+        rows = np.tile(np.repeat(np.arange(3 * e), 3), 2)
+        cols = np.concatenate([np.repeat(_vertex_columns(end), 3, axis=0).ravel() for end in self.edges.T])
+        vals = np.tile(0.5 * self.weight * projector.ravel(), 2)
+        return r, self._assemble("chords", rows, cols, vals, (3 * e, 3 * self.n))
+
+
+class Linear:
+    """A linear term ``M x - M x_rest``: the pull back along the curves (sliding) or the fairness."""
+
+    def __init__(self, matrix, rest):
+        self.matrix = matrix
+        self.offset = matrix @ rest.ravel()
+
+    @classmethod
+    def slide(cls, tangents, rest, weight):
+        """The vertices' displacement along their curves' tangents at rest (sliding stays where it helps)."""
+        n = len(rest)
+        matrix = sp.csr_matrix(
+            ((tangents * weight).ravel(), (np.repeat(np.arange(n), 3), np.arange(3 * n))), shape=(n, 3 * n)
+        )
+        return cls(matrix, rest)
+
+    @classmethod
+    def fairness(cls, mesh, rest, weight):
+        """Second differences of the displacement along every curve."""
+        return cls(sp.kron(_second_differences(mesh), sp.identity(3), format="csr") * weight, rest)
+
+    def __call__(self, x, jacobian=True):
+        """Residuals and the (constant) matrix."""
+        r = self.matrix @ x.ravel() - self.offset
+        return r if not jacobian else (r, self.matrix)
+
+
+class TargetSurface:
+    """Every face centre's distance to the target surface's tangent plane at its foot point."""
+
+    def __init__(self, mesh, surface, transform, weight):
+        self.faces, self.surface, self.transform, self.weight = np.asarray(mesh.faces), surface, transform, weight
+        self.n = len(mesh.vertices)
+        self._assemble = _Assembler()
+
+    def __call__(self, x, jacobian=True):
+        """Residuals (f,) and Jacobian (f, 3n): a quarter of the plane's normal on every corner."""
+        uv = self.surface.closest_uv(self.transform(x[self.faces].mean(axis=1)))
+        normal = self.surface.normals(uv)
+        offset = _dot(normal, self.transform(self.surface.points(uv), inverse=True))
+        r = self.weight * (_dot(normal, x[self.faces].mean(axis=1)) - offset)
+        if not jacobian:
+            return r
+        f = len(self.faces)
+        rows = np.repeat(np.arange(f), 12)
+        cols = _vertex_columns(self.faces.ravel()).ravel()
+        vals = np.repeat(self.weight * 0.25 * normal[:, None, :], 4, axis=1).ravel()
+        return r, self._assemble("surface", rows, cols, vals, (f, 3 * self.n))
+
+
+class FoldBound:
+    """One-sided: every interior crease edge folded by at least ``least`` radians in its sense.
+
+    A crease that stops folding is a singular point of planarity and angle
+    sums together, where the projections slow from quadratic to linear.
+    """
+
+    def __init__(self, mesh, signs, least, weight):
+        self.hinges, self.signs = crease_hinges(mesh), np.asarray(signs, dtype=float)
+        self.least, self.weight, self.n = least, weight, len(mesh.vertices)
+        self._assemble = _Assembler()
+
+    def __call__(self, x, jacobian=True):
+        """Shortfalls (h,) and Jacobian (h, 3n): the hinges' angle gradients where the bound is active."""
+        angle, grads = dihedral_angles(x, *self.hinges)
+        shortfall = np.minimum(self.signs * angle - self.least, 0.0)
+        r = self.weight * shortfall
+        if not jacobian:
+            return r
+        h = self.hinges.shape[1]
+        scale = self.weight * self.signs * (shortfall < 0)
+        cols = np.concatenate([_vertex_columns(who) for who in self.hinges], axis=1)
+        vals = np.concatenate([grad * scale[:, None] for grad in grads], axis=1)
+        rows = np.repeat(np.arange(h), cols.shape[1])
+        return r, self._assemble("fold", rows, cols.ravel(), vals.ravel(), (h, 3 * self.n))
+
+
+class Spacing:
+    """One-sided: every crease edge at least ``least`` of its untouched length (no quads collapsing)."""
+
+    def __init__(self, mesh, rest, least, weight):
+        self.edges, _ = mesh.curve_edges()
+        self.rest = np.linalg.norm(rest[self.edges[:, 1]] - rest[self.edges[:, 0]], axis=1)
+        self.least, self.weight, self.n = least, weight, len(rest)
+        self._assemble = _Assembler()
+
+    def __call__(self, x, jacobian=True):
+        """Shortfalls (e_c,) and Jacobian (e_c, 3n): the relative length gradients where the bound is active."""
+        edge = x[self.edges[:, 1]] - x[self.edges[:, 0]]
+        length = np.sqrt(_dot(edge, edge))
+        short = np.minimum(length / self.rest - self.least, 0.0)
+        r = self.weight * short
+        if not jacobian:
+            return r
+        e = len(self.edges)
+        scale = self.weight * (short < 0) / (self.rest * np.maximum(length, _TINY))
+        grad = edge * scale[:, None]
+        cols = np.concatenate([_vertex_columns(self.edges[:, 0]), _vertex_columns(self.edges[:, 1])], axis=1)
+        vals = np.concatenate([-grad, grad], axis=1)
+        rows = np.repeat(np.arange(e), 6)
+        return r, self._assemble("spacing", rows, cols.ravel(), vals.ravel(), (e, 3 * self.n))
+
+
 class Objective:
-    """Closeness to the design curves, sliding, fairness, the fold-angle bound and (optional) the target surface.
+    """Closeness to the design curves, sliding, fairness, the bounds and (optional) the target surface.
 
     Parameters
     ----------
@@ -57,139 +227,24 @@ class Objective:
     """
 
     def __init__(self, mesh, curves, rest, settings, surface=None, transform=None, fold_signs=None):
-        self.curves = CurveSet(curves)
-        self.curve_of = mesh.vertex_curve
-        self.n = len(rest)
-        self.pinned = np.zeros(self.n, dtype=bool)
-        self.pinned[mesh.end_vertices()] = True
-        self.rest = rest
-        self.weight = settings.crease
-        self._hints = {}
-        self._assemble = _Assembler()
-        tangent = self._feet(rest, self.curve_of, "vertices")[1] * settings.slide
-        self.slide = sp.csr_matrix(
-            (tangent.ravel(), (np.repeat(np.arange(self.n), 3), np.arange(3 * self.n))), shape=(self.n, 3 * self.n)
-        )
-        self.slide_rest = self.slide @ rest.ravel()
-        laplace = _second_differences(mesh)
-        self.fair = sp.kron(laplace, sp.identity(3), format="csr") * settings.fairness
-        self.fair_rest = self.fair @ rest.ravel()
-        self.faces = np.asarray(mesh.faces)
-        self.surface = surface if settings.surface > 0 else None
-        self.surface_weight = settings.surface
-        self.transform = transform
-        self.hinges = crease_hinges(mesh) if fold_signs is not None and settings.fold > 0 else None
-        self.fold_signs = None if self.hinges is None else np.asarray(fold_signs, dtype=float)
-        self.fold_weight = settings.fold
-        self.fold_min = np.radians(settings.fold_min)
-        self.spacing_weight = settings.spacing
-        self.spacing_min = settings.spacing_min
-        self.spaced, _ = mesh.curve_edges()
-        self.spaced_rest = np.linalg.norm(rest[self.spaced[:, 1]] - rest[self.spaced[:, 0]], axis=1)
+        curve_set = CurveSet(curves)
+        vertices = CreaseVertices(mesh, curve_set, rest, settings.crease)
+        self.terms = [
+            vertices,
+            CreaseChords(mesh, curve_set, settings.crease),
+            Linear.slide(vertices.rest_tangents, rest, settings.slide),
+            Linear.fairness(mesh, rest, settings.fairness),
+        ]
+        if surface is not None and settings.surface > 0:
+            self.terms.append(TargetSurface(mesh, surface, transform, settings.surface))
+        if fold_signs is not None and settings.fold > 0:
+            self.terms.append(FoldBound(mesh, fold_signs, np.radians(settings.fold_min), settings.fold))
+        if settings.spacing > 0:
+            self.terms.append(Spacing(mesh, rest, settings.spacing_min, settings.spacing))
 
     def __call__(self, x, jacobian=True):
         """Residuals (p,) and, when asked, their Jacobian (p, 3n) csr, re-linearised at ``x``."""
-        foot, t = self._feet(x, self.curve_of, "vertices")
-        t[self.pinned] = 0.0
-        foot[self.pinned] = self.rest[self.pinned]
-        projector = _normal_projectors(t)
-        d = x - foot
-        r_curve = self.weight * np.einsum("nij,nj->ni", projector, d).ravel()
-        r_chord, chord_projector = self._chord_residuals(x)
-        r_slide = self.slide @ x.ravel() - self.slide_rest
-        r_fair = self.fair @ x.ravel() - self.fair_rest
-        parts = [r_curve, r_chord, r_slide, r_fair]
-        if self.surface is not None:
-            normal, offset = self._surface_planes(x)
-            centre = x[self.faces].mean(axis=1)
-            parts.append(self.surface_weight * (_dot(normal, centre) - offset))
-        if self.hinges is not None:
-            angle, grads = dihedral_angles(x, *self.hinges)
-            shortfall = np.minimum(self.fold_signs * angle - self.fold_min, 0.0)
-            parts.append(self.fold_weight * shortfall)
-        if self.spacing_weight > 0:
-            edge = x[self.spaced[:, 1]] - x[self.spaced[:, 0]]
-            length = np.sqrt(_dot(edge, edge))
-            short = np.minimum(length / self.spaced_rest - self.spacing_min, 0.0)
-            parts.append(self.spacing_weight * short)
-        r = np.concatenate(parts)
+        parts = [term(x, jacobian) for term in self.terms]
         if not jacobian:
-            return r
-        blocks = [self._curve_jacobian(projector), self._chord_jacobian(chord_projector), self.slide, self.fair]
-        if self.surface is not None:
-            blocks.append(self._surface_jacobian(normal))
-        if self.hinges is not None:
-            blocks.append(self._fold_jacobian(grads, shortfall < 0))
-        if self.spacing_weight > 0:
-            blocks.append(self._spacing_jacobian(edge, length, short < 0))
-        return r, sp.vstack(blocks, format="csr")
-
-    def _fold_jacobian(self, grads, active):
-        """(h, 3n) csr of the fold-angle bound: the hinges' angle gradients where the bound is active."""
-        h = self.hinges.shape[1]
-        scale = self.fold_weight * self.fold_signs * active
-        cols = np.concatenate([_vertex_columns(who) for who in self.hinges], axis=1)
-        vals = np.concatenate([grad * scale[:, None] for grad in grads], axis=1)
-        rows = np.repeat(np.arange(h), cols.shape[1])
-        return self._assemble("fold", rows, cols.ravel(), vals.ravel(), (h, 3 * self.n))
-
-    def _spacing_jacobian(self, edge, length, active):
-        """(e_c, 3n) csr of the spacing bound: the crease edges' relative length gradients where it is active."""
-        e = len(self.spaced)
-        scale = self.spacing_weight * active / (self.spaced_rest * np.maximum(length, _TINY))
-        grad = edge * scale[:, None]
-        cols = np.concatenate([_vertex_columns(self.spaced[:, 0]), _vertex_columns(self.spaced[:, 1])], axis=1)
-        vals = np.concatenate([-grad, grad], axis=1)
-        rows = np.repeat(np.arange(e), 6)
-        return self._assemble("spacing", rows, cols.ravel(), vals.ravel(), (e, 3 * self.n))
-
-    def _feet(self, points, curve_of, key):
-        """Foot points (m, 3) of points on their curves and the curves' unit tangents there (m, 3).
-
-        The search starts at the segments found by the previous call with
-        the same ``key`` (the positions move little from call to call).
-        """
-        foot, _, segment = self.curves.track(points, curve_of, self._hints.get(key))
-        self._hints[key] = segment
-        return foot, self.curves.tangents(segment)
-
-    def _chord_residuals(self, x):
-        """Distances (3 e_c,) of the crease edges' midpoints to their curves' tangent lines, and the projectors.
-
-        Without them a long edge could cut straight across a bend of its
-        curve while its two ends stay on it.
-        """
-        midpoint = 0.5 * (x[self.spaced[:, 0]] + x[self.spaced[:, 1]])
-        curve = self.curve_of[self.spaced[:, 0]]
-        foot, t = self._feet(midpoint, curve, "chords")
-        projector = _normal_projectors(t)
-        return self.weight * np.einsum("nij,nj->ni", projector, midpoint - foot).ravel(), projector
-
-    def _chord_jacobian(self, projector):
-        """(3 e_c, 3n) csr of :meth:`_chord_residuals`: half the projector on either end of every edge."""
-        e = len(self.spaced)
-        rows = np.tile(np.repeat(np.arange(3 * e), 3), 2)
-        cols = np.concatenate([np.repeat(_vertex_columns(end), 3, axis=0).ravel() for end in self.spaced.T])
-        vals = np.tile(0.5 * self.weight * projector.ravel(), 2)
-        return self._assemble("chords", rows, cols, vals, (3 * e, 3 * self.n))
-
-    def _curve_jacobian(self, projector):
-        rows = np.repeat(np.arange(3 * self.n), 3)
-        cols = np.repeat(_vertex_columns(np.arange(self.n)), 3, axis=0).ravel()
-        return self._assemble("vertices", rows, cols, self.weight * projector.ravel(), (3 * self.n, 3 * self.n))
-
-    def _surface_planes(self, x):
-        """Unit normals (f, 3) and offsets (f,) of the surface's tangent planes at the face centres' foot points."""
-        centre = self.transform(x[self.faces].mean(axis=1))
-        uv = self.surface.closest_uv(centre)
-        foot = self.surface.points(uv)
-        normal = self.surface.normals(uv)
-        scaled_foot = self.transform(foot, inverse=True)
-        return normal, _dot(normal, scaled_foot)
-
-    def _surface_jacobian(self, normal):
-        f = len(self.faces)
-        rows = np.repeat(np.arange(f), 12)
-        cols = _vertex_columns(self.faces.ravel()).ravel()
-        vals = np.repeat(self.surface_weight * 0.25 * normal[:, None, :], 4, axis=1).ravel()
-        return self._assemble("surface", rows, cols, vals, (f, 3 * self.n))
+            return np.concatenate(parts)
+        return np.concatenate([r for r, _ in parts]), sp.vstack([J for _, J in parts], format="csr")

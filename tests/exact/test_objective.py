@@ -1,0 +1,102 @@
+"""Every term of the exact objective: its analytic Jacobian is the derivative of its residuals.
+
+Each term is checked on its own against central finite differences at a perturbed mesh, in
+the regime where the analytic Jacobian is exact: feet on the same polyline segments (the
+projector then kills the foot's slide), bounds active everywhere, a plane as the target.
+"""
+
+import numpy as np
+import pytest
+
+from compas_curvefold.exact.levels import _Scale
+from compas_curvefold.exact.levels import fold_senses
+from compas_curvefold.exact.levels import pleated_start
+from compas_curvefold.exact.objective import CreaseChords
+from compas_curvefold.exact.objective import CreaseVertices
+from compas_curvefold.exact.objective import FoldBound
+from compas_curvefold.exact.objective import Linear
+from compas_curvefold.exact.objective import Objective
+from compas_curvefold.exact.objective import Spacing
+from compas_curvefold.exact.objective import TargetSurface
+from compas_curvefold.exact.settings import ExactSettings
+from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.geometry.curves import CurveSet
+from compas_curvefold.geometry.curves import prepare_creases
+from compas_curvefold.geometry.pattern import concentric_arcs
+from compas_curvefold.geometry.surfaces import HyparSurface
+from compas_curvefold.mesh.strip import strip_mesh
+from compas_curvefold.pipeline.model import model_from_pattern
+
+
+@pytest.fixture(scope="module")
+def problem():
+    """A scaled strip mesh of arcs on a hypar, its curves, and a pleated, perturbed point to test at."""
+    model = model_from_pattern(HyparSurface(1.0, 0.2, form="corners"), concentric_arcs(count=4))
+    curves = prepare_creases(model.curves)
+    mesh = strip_mesh(curves, 8)
+    scale = _Scale(np.concatenate([c.points for c in curves]))
+    scaled = [CreaseCurve(scale(c.points, inverse=True), closed=c.closed) for c in curves]
+    rest = scale(mesh.vertices, inverse=True)
+    x = pleated_start(mesh, rest, 15.0) + 1e-4 * np.random.default_rng(7).standard_normal(rest.shape)
+    return mesh, scaled, rest, x, scale
+
+
+def check(term, x, step=1e-7, tol=1e-6):
+    """Compare J v with the central difference of the residuals along three random directions."""
+    r, J = term(x)
+    assert J.shape == (len(r), x.size)
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        v = rng.standard_normal(x.shape) * 1e-3
+        v /= np.linalg.norm(v)
+        numeric = (term(x + step * v, jacobian=False) - term(x - step * v, jacobian=False)) / (2 * step)
+        analytic = J @ v.ravel()
+        assert np.linalg.norm(numeric - analytic) <= tol * max(1.0, np.linalg.norm(analytic))
+        assert np.linalg.norm(analytic) > 0  # the direction moves the term: a zero Jacobian would not pass
+
+
+def test_crease_vertices(problem):
+    mesh, curves, rest, x, _ = problem
+    check(CreaseVertices(mesh, CurveSet(curves), rest, 1.0), x)
+
+
+def test_crease_chords(problem):
+    mesh, curves, _, x, _ = problem
+    check(CreaseChords(mesh, CurveSet(curves), 1.0), x)
+
+
+def test_linear_terms(problem):
+    mesh, curves, rest, x, _ = problem
+    tangents = CreaseVertices(mesh, CurveSet(curves), rest, 1.0).rest_tangents
+    check(Linear.slide(tangents, rest, 0.1), x)
+    check(Linear.fairness(mesh, rest, 0.01), x)
+
+
+def test_target_surface(problem):
+    mesh, _, _, x, scale = problem
+    plane = HyparSurface(2.0, 0.0, form="corners")  # a plane: its normal does not move with the foot
+    check(TargetSurface(mesh, plane, scale, 1.0), x)
+
+
+def test_fold_bound_where_active(problem):
+    mesh, _, _, x, _ = problem
+    bound = FoldBound(mesh, fold_senses(mesh, x), np.radians(89.0), 1.0)
+    assert np.all(bound(x, jacobian=False) < 0)  # every hinge short of 89 degrees: the bound is active
+    check(bound, x)
+
+
+def test_spacing_where_active(problem):
+    mesh, _, rest, x, _ = problem
+    spacing = Spacing(mesh, rest, 2.0, 1.0)
+    assert np.all(spacing(x, jacobian=False) < 0)
+    check(spacing, x)
+
+
+def test_the_objective_stacks_its_terms_in_order(problem):
+    mesh, curves, rest, x, scale = problem
+    settings = ExactSettings(surface=1.0)
+    objective = Objective(mesh, curves, rest, settings, HyparSurface(1.0, 0.2, form="corners"), scale, None)
+    names = [type(term).__name__ for term in objective.terms]
+    assert names == ["CreaseVertices", "CreaseChords", "Linear", "Linear", "TargetSurface", "Spacing"]
+    r, J = objective(x)
+    assert len(r) == sum(len(term(x, jacobian=False)) for term in objective.terms) and J.shape[0] == len(r)
