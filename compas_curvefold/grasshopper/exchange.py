@@ -292,7 +292,7 @@ def _check_mode(mode):
     return mode
 
 
-def develop_strips(curves, divisions=32, mode=DEFAULT_MODE, settings=None, surface=None, units="Meters"):
+def develop_strips(curves, divisions=32, mode=DEFAULT_MODE, settings=None, surface=None, units="Meters", progress=None):
     """Order the creases, build their strip mesh and fold it developable.
 
     Parameters
@@ -310,6 +310,8 @@ def develop_strips(curves, divisions=32, mode=DEFAULT_MODE, settings=None, surfa
     surface : target surface, optional
         The model's target surface (``pipeline.Model.surface``).
     units : str
+    progress : callable, optional
+        ``progress(stage, i, total)`` while the solve works (it may raise to stop it).
 
     Returns
     -------
@@ -326,13 +328,15 @@ def develop_strips(curves, divisions=32, mode=DEFAULT_MODE, settings=None, surfa
     if mode == "kangaroo":
         ordered = prepare_creases(curves)
         untouched = strip_mesh(ordered, divisions)
-        developed = develop(untouched, ordered, settings)
+        developed = develop(
+            untouched, ordered, settings, progress=None if progress is None else lambda i, t: progress("develop", i, t)
+        )
         folded, design, history = developed.mesh, [c.points for c in ordered], developed.history
         stage = {"iterations": developed.iterations, "seconds": developed.seconds, "converged": None}
         stage["settings"] = settings.as_dict()
         layout = report = None
     else:
-        result = fold(Model(list(curves), surface, units, "grasshopper"), divisions, mode, settings)
+        result = fold(Model(list(curves), surface, units, "grasshopper"), divisions, mode, settings, progress=progress)
         folded = strip_from_arrays(result.folded, result.faces)
         design, layout, report = result.design_curves, result.flat, result.report
         history = {key.split(":", 1)[-1]: values for key, values in result.history.items()}

@@ -72,6 +72,16 @@ def test_a_request_beyond_the_work_budget_is_refused_at_once_with_the_reason(htt
     assert time.perf_counter() - clock < 5
 
 
+@pytest.mark.parametrize("recording", ["develop", "pipeline"])
+def test_a_solve_past_the_wall_clock_limit_is_stopped_with_the_reason(httpd, recording, monkeypatch):
+    monkeypatch.setattr(hops, "SOLVE_SECONDS", 0.0)  # every progress report is past the limit
+    status, answer = request(httpd, "POST", "/solve", develop_with(recording))
+    assert status == 400 and "ran longer than the server's 0.0 s limit" in answer["errors"][0]
+    monkeypatch.undo()
+    status, answer = request(httpd, "POST", "/solve", develop_with(recording))
+    assert status == 200 and answer["errors"] == []
+
+
 def test_every_status_is_json(httpd):
     assert request(httpd, "PUT", "/solve", b"{}")[0] == 405
     assert request(httpd, "DELETE", "/")[0] == 405

@@ -119,7 +119,9 @@ def solve_develop(context, Creases, Divisions, Mode, Iterations, Surface):
     surface = cv.target_surface(Surface) if Surface is not None else None
     curves = cv.crease_curves(Creases)
     check_budget(len(curves), Divisions, Iterations, BUDGET)
-    folded = cv.develop_strips(curves, Divisions, Mode, _develop_settings(Iterations), surface, context["units"])
+    folded = cv.develop_strips(
+        curves, Divisions, Mode, _develop_settings(Iterations), surface, context["units"], context.get("progress")
+    )
     strip, attributes, mesh = _strip_outputs(folded)
     rulings = cv.lines_to_rhino(strip.vertices, strip.edges[strip.edge_kind == "ruling"], rhino3dm)
     outputs = {
