@@ -81,7 +81,6 @@ bends it.
 """
 
 import time
-from dataclasses import dataclass
 from dataclasses import replace
 
 import numpy as np
@@ -89,7 +88,13 @@ import numpy as np
 from compas_curvefold.errors import InputError
 from compas_curvefold.exact.constraints import Constraints
 from compas_curvefold.exact.objective import Objective
-from compas_curvefold.exact.phases import _Solver
+from compas_curvefold.exact.phases import Level
+from compas_curvefold.exact.phases import Log
+from compas_curvefold.exact.phases import best_of
+from compas_curvefold.exact.phases import feasible_at
+from compas_curvefold.exact.phases import folded
+from compas_curvefold.exact.phases import polish
+from compas_curvefold.exact.phases import sound
 from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import CreaseCurve
@@ -191,25 +196,12 @@ def prolong(x, coarse, fine):
     return ((1.0 - weight) * rows[:, left % coarse.n_per_curve] + weight * rows[:, right]).reshape(-1, 3)
 
 
-@dataclass
-class _Problem:
-    """One level of the solve: its strip mesh, scaled untouched positions, constraints and objective."""
-
-    mesh: object
-    rest: np.ndarray
-    constraints: object
-    objective: object
-
-    @property
-    def divisions(self):
-        return self.mesh.divisions
-
-
-def _problem(mesh, curves, scale, x, settings, surface, signs_from):
-    """The level of ``mesh`` (untouched, model units): quad scales fixed at x, fold senses at signs_from (scaled)."""
+def _level(mesh, curves, scale, x, settings, surface, signs_from):
+    """The :class:`Level` of ``mesh`` (untouched, model units): quad scales fixed at x, fold senses at signs_from."""
     rest = scale(mesh.vertices, inverse=True)
     signs = fold_senses(mesh, signs_from)
-    return _Problem(mesh, rest, Constraints(mesh, x), Objective(mesh, curves, rest, settings, surface, scale, signs))
+    objective = Objective(mesh, curves, rest, settings, surface, scale, signs)
+    return Level(mesh, rest, Constraints(mesh, x), objective, settings)
 
 
 def develop_exact(mesh, curves, surface=None, settings=None, start=None, progress=None):
@@ -253,30 +245,29 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
     first = levels[0]
     x0 = scale(first.vertices, inverse=True) if start is None else scale(_checked_start(start, mesh), inverse=True)
     progress = progress or (lambda i, total: None)
-    solver = _Solver(settings, clock)
+    log = Log(clock)
 
     def runs(starts, level_settings):
-        return [(x, _problem(first, scaled_curves, scale, x, level_settings, surface, x)) for x in starts]
+        return [(x, _level(first, scaled_curves, scale, x, level_settings, surface, x)) for x in starts]
 
     plain = [x0] + ([pleated_start(first, x0, settings.pleat)] if settings.pleat > 0 else [])
-    x, mu = solver.best_of(runs(plain, settings), settings.damping)
-    level_settings = settings
-    if settings.fold_starts and not solver.folded(x) and _fidelity_gain(x, first, scaled_curves) < settings.folded_gain:
-        x, mu, level_settings = _folded_solve(solver, first, x0, x, mu, settings, surface, runs)
+    x, mu, level = best_of(runs(plain, settings), log, settings.damping)
+    if settings.fold_starts and not folded(level, x) and _fidelity_gain(x, first, scaled_curves) < settings.folded_gain:
+        x, mu, level = _folded_solve(log, level, x0, x, mu, surface, runs)
     progress(1, len(levels))
-    for level, (coarse, fine) in enumerate(zip(levels[:-1], levels[1:])):
+    for index, (coarse, fine) in enumerate(zip(levels[:-1], levels[1:])):
         x = prolong(x, coarse, fine)
-        solver.use(_problem(fine, scaled_curves, scale, x, level_settings, surface, x))
-        x, mu = solver.best_of([(x, solver.problem)], mu, _PATIENCE)
-        progress(level + 2, len(levels))
-    x, converged = solver.polish(x)
-    folded = scale(x)
-    flat = isometric_layout(folded, mesh.faces, layout_face(mesh, folded))
+        fine_level = _level(fine, scaled_curves, scale, x, level.settings, surface, x)
+        x, mu, level = best_of([(x, fine_level)], log, mu, _PATIENCE)
+        progress(index + 2, len(levels))
+    x, converged = polish(level, log, x)
+    shape = scale(x)
+    flat = isometric_layout(shape, mesh.faces, layout_face(mesh, shape))
     return ExactResult(
-        mesh.with_vertices(folded),
+        mesh.with_vertices(shape),
         flat,
-        solver.history,
-        solver.iterations,
+        log.history,
+        log.iterations,
         bool(converged),
         time.perf_counter() - clock,
     )
@@ -297,42 +288,54 @@ def _fidelity_gain(x, mesh, curves):
     return float(np.sqrt(np.mean((centred @ normal) ** 2))) / max(result, 1e-300)
 
 
-def _folded_solve(solver, first, x0, x, mu, settings, surface, runs):
+def _folded_solve(log, unfolded, x0, x, mu, surface, runs):
     """Deep pleated starts when the solve came back unfolded: the folded result, or the unfolded one when none holds.
 
-    Every tilt of ``settings.fold_starts``, in both mountain/valley phases,
-    is followed along the homotopy to the constraints (once more with
-    ``homotopy_retry`` steps when the best result has a collapsed quad or
-    a crease folded past ``fold_max``: a finer path keeps the quads convex) and optimised with the
-    target surface in the objective (``folded_surface``) and the fold bound
-    at ``folded_fold_min``.  The best sound one is kept when it is feasible
-    and folded; its settings then solve the finer levels.
+    Every tilt of ``fold_starts``, in both mountain/valley phases, is
+    followed along the homotopy to the constraints (once more with
+    ``homotopy_retry`` steps when the best result has a collapsed quad or a
+    crease folded past ``fold_max``: a finer path keeps the quads convex)
+    and optimised with the target surface in the objective
+    (``folded_surface``) and the fold bound at ``folded_fold_min``.  The best
+    sound one is kept when it is feasible and folded; its settings then
+    solve the finer levels.
+
+    Parameters
+    ----------
+    log : Log
+    unfolded : Level
+        The coarsest level the unfolded result ``x`` was found on (its
+        settings are the solve's).
+    x0 : (n, 3) float
+        The scaled start of the solve.
+    x : (n, 3) float
+    mu : float
+    surface : target surface or None
+    runs : callable
+        ``runs(starts, settings)``: the starts paired with their levels.
 
     Returns
     -------
     x : (n, 3) float
     mu : float
-    settings : ExactSettings
-        The settings the finer levels solve with.
+    level : Level
+        The level the result was found on; its settings solve the finer levels.
     """
-    unfolded = solver.problem
+    settings = unfolded.settings
     folded_settings = replace(
         settings,
         surface=settings.folded_surface if surface is not None else 0.0,
         fold_min=settings.folded_fold_min,
         objective_tol=settings.folded_objective_tol,
     )
-    deep = [pleated_start(first, x0, sense * tilt) for tilt in settings.fold_starts for sense in (1.0, -1.0)]
-    solver.settings = folded_settings
+    deep = [pleated_start(unfolded.mesh, x0, sense * tilt) for tilt in settings.fold_starts for sense in (1.0, -1.0)]
     for steps in (settings.homotopy, settings.homotopy_retry):
-        found, found_mu = solver.best_of(runs(deep, folded_settings), settings.damping, _FOLDED_PATIENCE, steps)
-        if solver.feasible_at(found) and solver.sound(found) and solver.folded(found):
-            return found, found_mu, folded_settings
-        if not solver.feasible_at(found) or solver.sound(found):
+        found, found_mu, level = best_of(runs(deep, folded_settings), log, settings.damping, _FOLDED_PATIENCE, steps)
+        if feasible_at(level, found) and sound(level, found) and folded(level, found):
+            return found, found_mu, level
+        if not feasible_at(level, found) or sound(level, found):
             break  # a finer homotopy mends a collapsed quad, not a start that ends elsewhere
-    solver.settings = settings
-    solver.use(unfolded)
-    return x, mu, settings
+    return x, mu, unfolded
 
 
 def fold_senses(mesh, x):
