@@ -107,6 +107,18 @@ def write_preview_png(path, result, dpi=110):
     return figure
 
 
+def _add_3d(axes, collection):
+    """Add a 3D collection without autoscaling (the panel sets its limits itself).
+
+    matplotlib 3.9's autoscaling fails on line collections whose polylines differ
+    in length; earlier releases have no ``autolim`` and do not autoscale.
+    """
+    try:
+        axes.add_collection3d(collection, autolim=False)
+    except TypeError:
+        axes.add_collection3d(collection)
+
+
 def _folded_panel(axes, result, runs):
     low, high = result.folded.min(axis=0), result.folded.max(axis=0)
     size = high - low
@@ -123,14 +135,14 @@ def _folded_panel(axes, result, runs):
     light = np.abs(normals @ np.array([-0.3, -0.4, 0.87])) / np.maximum(np.linalg.norm(normals, axis=1), 1e-300)
     grey = (0.62 + 0.3 * light)[:, None] * np.ones(3)
     faces = Poly3DCollection(quads, facecolors=grey, edgecolors=grey, linewidths=0.2, zorder=2)
-    axes.add_collection3d(faces)
+    _add_3d(axes, faces)
     for assignment in ("F", "V", "M"):
         segments = [result.folded[run.vertices] for run in runs if run.assignment == assignment]
         if segments:
             lines = Line3DCollection(segments, colors=LINE_COLOURS[assignment], linewidths=1.8, zorder=3)
-            axes.add_collection3d(lines)
+            _add_3d(axes, lines)
     boundary = result.folded[result.edges[np.asarray(result.edge_kind) == "boundary"]]
-    axes.add_collection3d(Line3DCollection(boundary, colors=LINE_COLOURS["B"], linewidths=1.0, zorder=3))
+    _add_3d(axes, Line3DCollection(boundary, colors=LINE_COLOURS["B"], linewidths=1.0, zorder=3))
     extent = np.maximum(high - low, 1e-3 * float((high - low).max()))
     middle = (low + high) / 2
     for setter, centre, half in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), middle, extent / 2):
