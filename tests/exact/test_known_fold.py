@@ -8,8 +8,11 @@ the diagonal of its curve and fold it within 1 degree of the construction.
 
 import numpy as np
 import pytest
+from helpers.refolding import kabsch_residual
+from helpers.refolding import refold
 
 from compas_curvefold.geometry.curves import CreaseCurve
+from compas_curvefold.io.fold import write_fold
 from compas_curvefold.pipeline.cases import _reflected_pleat
 from compas_curvefold.pipeline.cases import case_model
 from compas_curvefold.pipeline.fold import fold
@@ -57,3 +60,14 @@ def test_the_known_fold_is_recovered_from_its_curves(recovered):
 def test_a_flat_sheet_scores_nothing_like_the_known_fold(recovered):
     """The trivial answer: the same curves' best-fit plane is far off, so the gain is large."""
     assert recovered.report["flat_crease_rms"] >= 50 * recovered.report["crease_deviation_rms"]
+
+
+@pytest.mark.parametrize("name", ["reflected-pleat", "hypar-strong-arcs"])
+def test_rabbit_ear_refolds_the_deep_folds_from_their_fold_angles(rabbit_ear, tmp_path, name):
+    """The known fold and the reference case, refolded by an independent FOLD consumer from the file alone."""
+    result = fold(case_model(name), divisions=32, mode="exact")
+    path = tmp_path / "pattern.fold"
+    write_fold(path, result)
+    refolded = refold(rabbit_ear, path)
+    assert refolded.shape == result.folded.shape
+    assert kabsch_residual(refolded, result.folded) <= 1e-9 * result.diagonal
