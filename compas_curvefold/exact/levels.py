@@ -98,13 +98,16 @@ from compas_curvefold.exact.phases import sound
 from compas_curvefold.exact.settings import ExactResult
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry.curves import CreaseCurve
-from compas_curvefold.geometry.curves import CurveSet
 from compas_curvefold.geometry.vectors import cross_rows
 from compas_curvefold.mesh.layout import isometric_layout
 from compas_curvefold.mesh.layout import layout_face
 from compas_curvefold.mesh.strip import strip_mesh
 from compas_curvefold.mesh.topology import crease_edges
 from compas_curvefold.mesh.topology import crease_hinges
+from compas_curvefold.metrics.fidelity import crease_deviation_own
+from compas_curvefold.metrics.fidelity import crease_polylines
+from compas_curvefold.metrics.fidelity import flat_sheet_baseline
+from compas_curvefold.metrics.fidelity import gain
 from compas_curvefold.metrics.measures import dihedral_angles
 
 _TINY = 1e-300
@@ -274,18 +277,15 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
 
 
 def _fidelity_gain(x, mesh, curves):
-    """How many times closer to their own design curves the vertices at x are than the curves to their best-fit plane.
+    """The harness's ``fidelity_gain_rms`` of positions x: the flat sheet's rms crease deviation over theirs.
 
-    The harness's ``fidelity_gain_rms`` at the vertices only, cheap enough to
-    decide whether an unfolded result already follows the design (a
-    developable target: the sheet rolls onto it) or deep pleats must be tried.
+    Cheap enough to decide whether an unfolded result already follows the
+    design (a developable target: the sheet rolls onto it) or deep pleats
+    must be tried.  Scale-free, so the scaled positions and curves do.
     """
-    foot, _ = CurveSet(curves).closest(x, mesh.vertex_curve)
-    points = np.concatenate([c.points for c in curves])
-    centred = points - points.mean(axis=0)
-    normal = np.linalg.svd(centred, full_matrices=False)[2][-1]
-    result = float(np.sqrt(np.mean(np.sum((x - foot) ** 2, axis=1))))
-    return float(np.sqrt(np.mean((centred @ normal) ** 2))) / max(result, 1e-300)
+    design = [c.points for c in curves]
+    own = crease_deviation_own(crease_polylines(x, mesh.edges, mesh.edge_curve, len(design)), design, 1.0)
+    return gain(flat_sheet_baseline(design, 1.0)["flat_crease_rms"], own["crease_deviation_rms"]) or 0.0
 
 
 def _folded_solve(log, unfolded, x0, x, mu, surface, runs):
