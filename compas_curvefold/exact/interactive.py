@@ -28,6 +28,7 @@ from compas_curvefold.exact.levels import _Scale
 from compas_curvefold.exact.levels import develop_exact
 from compas_curvefold.exact.levels import fold_senses
 from compas_curvefold.exact.linalg import Factoriser
+from compas_curvefold.exact.linalg import one_blas_thread
 from compas_curvefold.exact.objective import Objective
 from compas_curvefold.exact.phases import Level
 from compas_curvefold.exact.phases import Log
@@ -90,6 +91,7 @@ class LiveSolver:
         self._key = self._design = self._constraints = self._factoriser = self._objective = None
         self._lock = threading.Lock()
 
+    @one_blas_thread
     def update(self, mesh, curves, surface=None, layout=True):
         """The exact solve of ``mesh`` on ``curves``: warm from the last result where it can be.
 

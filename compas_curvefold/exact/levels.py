@@ -91,6 +91,7 @@ import numpy as np
 from compas_curvefold.errors import InputError
 from compas_curvefold.exact.constraints import Constraints
 from compas_curvefold.exact.constraints import corner_sines
+from compas_curvefold.exact.linalg import one_blas_thread
 from compas_curvefold.exact.objective import Objective
 from compas_curvefold.exact.phases import Level
 from compas_curvefold.exact.phases import Log
@@ -226,6 +227,7 @@ def _level(mesh, curves, scale, x, settings, surface, signs_from):
     return Level(mesh, rest, Constraints(mesh, x), objective, settings)
 
 
+@one_blas_thread
 def develop_exact(mesh, curves, surface=None, settings=None, start=None, progress=None):
     """Make a strip mesh exactly developable while keeping its creases near their design curves.
 

@@ -7,12 +7,16 @@ kind of system, the sparsity pattern and the symbolic analysis (ordering,
 elimination tree) of its last factorisation and only refactorises the values
 while the pattern stays inside it: ``"qdldl"`` (the default, through the
 ``qdldl`` package) or ``"superlu"`` (a full sparse LU every call, the
-fallback when ``qdldl`` does not import).
+fallback when ``qdldl`` does not import).  The solves run with BLAS held to
+one thread (:func:`one_blas_thread`).
 """
+
+from functools import wraps
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
+from threadpoolctl import threadpool_limits
 
 try:
     import qdldl
@@ -28,6 +32,26 @@ _REFINEMENTS = 3
 
 METHODS = ("qdldl", "superlu")
 """The factorisations a :class:`Factoriser` can use."""
+
+
+def one_blas_thread(function):
+    """``function`` run with the BLAS libraries' thread pools limited to one thread (threadpoolctl).
+
+    The solve's dense work comes in small pieces (per-quad 4 x 3 blocks, the
+    supernodes of thin strip meshes), too small to share out: a second
+    OpenBLAS thread only spins between the calls.  On the 2-core machine a
+    warm update of 774 vertices takes the same wall time on one thread at
+    half the CPU (so it keeps its pace when the other core is busy), and a
+    cold solve of 12k vertices is faster on one.  The previous limits are
+    restored on return.
+    """
+
+    @wraps(function)
+    def limited(*args, **kwargs):
+        with threadpool_limits(limits=1, user_api="blas"):
+            return function(*args, **kwargs)
+
+    return limited
 
 
 class _Assembler:

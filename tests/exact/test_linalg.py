@@ -150,3 +150,19 @@ def test_one_symbolic_analysis_serves_every_matrix_of_the_pattern(problem):
 def test_an_unknown_factorisation_is_refused():
     with pytest.raises(ValueError, match="qdldl"):
         Factoriser("cholesky")
+
+
+def test_the_solves_hold_blas_to_one_thread_and_give_the_pool_back():
+    from threadpoolctl import threadpool_info
+    from threadpoolctl import threadpool_limits
+
+    from compas_curvefold.exact.linalg import one_blas_thread
+
+    def blas_threads():
+        return sorted({pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"})
+
+    inside = one_blas_thread(blas_threads)
+    with threadpool_limits(limits=2, user_api="blas"):
+        assert blas_threads() == [2]
+        assert inside() == [1]
+        assert blas_threads() == [2]
