@@ -14,7 +14,10 @@ K > 0), and, in exact mode at the same divisions:
 
 each with the least median |fold| of a crease (degrees), the fidelity gain (flat sheet
 on the design's best-fit plane / result, rms crease deviation), the surface gain (flat
-sheet / result, rms distance to the target) and the exact limits that fail.  A target the
+sheet / result, rms distance to the target), what ``curvefold check`` says of the design
+before the fold (foldable in place, foldable but not in place, not foldable, and in
+brackets the largest difference between a crease's in-place fold, read off the creases,
+and its fold in the exact result) and the exact limits that fail.  A target the
 layout refuses prints the reason.  The targets: the strong hypar z = 0.3 a b (K < 0),
 the freeform saddle (K < 0, skewed), the dome (K > 0), the saddle-bump (both signs) and
 a rational NURBS saddle in millimetres with non-uniform knots written to a .3dm file
@@ -63,14 +66,34 @@ def curvedness(surface):
 def figures(report):
     return (
         f"fold {report['crease_fold_median_min']:5.1f}  fidelity {report['fidelity_gain_rms']:8.2f}  "
-        f"surface {report['surface_gain_rms']:5.2f}  fails {','.join(report['limits_failed']) or '-'}"
+        f"surface {report['surface_gain_rms']:5.2f}  check {checked(report)}  "
+        f"fails {','.join(report['limits_failed']) or '-'}"
     )
 
 
+def checked(report):
+    """``curvefold check``'s verdict of the design, short, and how far its in-place folds are from the fold's.
+
+    "in place", "not in place" or "not foldable"; where the check reads
+    in-place folds, the largest difference between a crease's median
+    in-place fold and its median fold in the exact result, degrees.
+    """
+    check = report["foldability"]
+    verdict = "in place" if check["foldable_in_place"] else ("not in place" if check["foldable"] else "not foldable")
+    folds = {c["curve"]: c["median"] for c in report["crease_folds"]}
+    differences = [
+        abs(c["in_place_median"] - folds[c["index"]])
+        for c in check["creases"]
+        if c["in_place_median"] is not None and c["index"] in folds
+    ]
+    return f"{verdict} (±{max(differences):.2f}°)" if differences else verdict
+
+
 def cell(report):
-    """The README's cell of one fold: least median fold, fidelity gain, surface gain."""
+    """The README's cell of one fold: least median fold, fidelity gain, surface gain, the check's verdict."""
     return (
-        f"{report['crease_fold_median_min']:.1f}°, {report['fidelity_gain_rms']:.3g}, {report['surface_gain_rms']:.3g}"
+        f"{report['crease_fold_median_min']:.1f}°, {report['fidelity_gain_rms']:.3g}, "
+        f"{report['surface_gain_rms']:.3g}, {checked(report)}"
     )
 
 
@@ -80,7 +103,7 @@ def failed(report):
 
 HEADER = (
     "target (off its plane)",
-    "layout: least median fold, fidelity gain, surface gain",
+    "layout: least median fold, fidelity gain, surface gain, check",
     "drawn arcs: the same",
     "limits failed: layout",
     "limits failed: arcs",
@@ -99,6 +122,15 @@ def targets(folder):
     ]
 
 
+def refusal(message, surface):
+    """The README's short reason for a refused layout: the dome share, or the first clause of the refusal."""
+    if "dome-like" in message:
+        return f"K > 0 on {dome_fraction(surface):.0%}"
+    if "are no design (" in message:  # the refinement did not converge and left its creases meeting
+        return "not refined, " + message.split("are no design (", 1)[1].split(";")[0]
+    return message.split(";")[0]
+
+
 def generated(surface, units, divisions, creases, say=print):
     """The generated layout folded in exact mode: its cell, failed limits and seconds (trace, refine, fold)."""
     clock = time.perf_counter()
@@ -106,8 +138,7 @@ def generated(surface, units, divisions, creases, say=print):
         layout = generate_layout(surface, LayoutSettings(creases=creases), divisions, units=units)
     except InputError as error:
         say(f"  layout  refused: {error}")
-        reason = f"K > 0 on {dome_fraction(surface):.0%}" if "dome-like" in str(error) else str(error).split(";")[0]
-        return f"refused: {reason}", "-", time.perf_counter() - clock
+        return f"refused: {refusal(str(error), surface)}", "-", time.perf_counter() - clock
     traced = time.perf_counter() - clock
     report = fold(layout.model, divisions, "exact").report
     seconds = time.perf_counter() - clock
@@ -136,7 +167,7 @@ def compare(name, surface, units, divisions=32, creases=8, say=print):
 
 COUNT_HEADER = (
     "creases",
-    "layout: least median fold, fidelity gain, surface gain, seconds",
+    "layout: least median fold, fidelity gain, surface gain, check, seconds",
     "drawn arcs: the same, seconds",
     "limits failed: layout",
     "limits failed: arcs",

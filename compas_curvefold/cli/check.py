@@ -11,9 +11,10 @@ def verdict(report):
     if report["foldable"]:
         return "foldable, not where drawn: the creases must move off their curves (see the advice)"
     stuck = sorted({c["index"] for c in report["creases"] if c["unfoldable"]})
-    pinched = sorted({s["first"] for s in report["strips"] if s["pinches"] or s["crossings"]})
     parts = [f"creases {', '.join(map(str, stuck))} cannot fold" if stuck else ""]
-    parts.append(f"strips {', '.join(f'{i}-{i + 1}' for i in pinched)} pinch" if pinched else "")
+    for key, what in (("pinches", "pinch"), ("crossings", "need crossing rulings")):
+        strips = [f"{s['first']}-{s['first'] + 1}" for s in report["strips"] if s[key]]
+        parts.append(f"strips {', '.join(strips)} {what}" if strips else "")
     return "not foldable: " + "; ".join(part for part in parts if part)
 
 

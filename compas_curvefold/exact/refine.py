@@ -17,7 +17,9 @@ crease folded at least ``folded_fold_min``) lets it be.  Without the fair
 displacement the crease polylines keep the kinks of the coarse levels'
 vertices (about 10 degrees near the ends on the strong hypar) and the spline written
 through them ripples; with it they turn by less than a degree per vertex, and
-the fold of the written curves lies within 4e-5 of the diagonal of them.
+the fold of the written curves (:func:`smooth_through`) lies within 1e-4 of
+the diagonal of them on the strong hypar (8 to 24 creases) and within 1.5e-4
+on the freeform saddle.
 The strips still taper towards alternate ends (on the strong hypar to about
 a tenth of their mean width): ``ExactSettings.width_min``, which this leaves
 as given, bounds their width too, at the price of deeper folds and a pleat
@@ -35,6 +37,7 @@ from typing import List
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
+from scipy.interpolate import make_smoothing_spline
 
 from compas_curvefold.exact.levels import develop_exact
 from compas_curvefold.exact.settings import ExactResult
@@ -50,15 +53,36 @@ REFINE_SETTINGS = dict(
 
 
 def smooth_through(points, per_segment=8):
-    """A dense polyline along the cubic spline through ``points`` (k, 3) at chord-length parameters.
+    """A dense polyline along a smoothing cubic spline of ``points`` (k, 3) at normalised chord-length parameters.
 
-    The refined creases are polylines of the solve's vertices; the curves
-    written out run smoothly through them, so that their curvature (what
-    ``curvefold check`` measures) has no kinks at the vertices.
+    The refined creases are polylines of the solve's vertices, whose finest
+    level started from the coarser one interpolated linearly along the
+    creases: their curvature ripples with the coarse vertices' spacing (by
+    about 5e-5 of the diagonal on the freeform saddle).  An interpolating
+    spline keeps the ripple, and the developable strip between two rippled
+    creases swings its rulings back and forth (``curvefold check`` reads
+    crossing rulings into it); the smoothing spline of every coordinate, its
+    weight chosen by generalised cross-validation
+    (``scipy.interpolate.make_smoothing_spline``), passes within 1e-4 of
+    the diagonal of the vertices (4e-4 on the 11.6 % saddle) and leaves the
+    ripple out.  A coordinate
+    cross-validation cannot weigh (one that runs straight along the curve,
+    as along a sheet edge in a coordinate plane: nothing to smooth), and
+    every coordinate of fewer than five points, is interpolated.
     """
     chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-    spline = make_interp_spline(chord, points, k=3)
-    return spline(np.linspace(0.0, chord[-1], per_segment * (len(points) - 1) + 1))
+    chord = chord / chord[-1]
+    samples = np.linspace(0.0, 1.0, per_segment * (len(points) - 1) + 1)
+
+    def coordinate(values):
+        if len(values) >= 5:
+            try:
+                return make_smoothing_spline(chord, values)(samples)
+            except ValueError:  # scipy: "the problem is ill-posed" (no ripple to weigh)
+                pass
+        return make_interp_spline(chord, values, k=min(3, len(values) - 1))(samples)
+
+    return np.column_stack([coordinate(points[:, j]) for j in range(3)])
 
 
 @dataclass

@@ -22,11 +22,18 @@ derives:
   lies along the target: valley when kappa_n and kappa_g, both measured with
   the mesh's normal and towards the next crease, have the same sign) and
   whether consecutive creases alternate;
-* strips that pinch: consecutive creases closer than ``pinch_ratio`` of their
-  mean spacing, and strips whose rulings would cross: a developable strip
+* strips that narrow: consecutive creases closer than ``narrow_ratio`` of
+  their mean spacing (a warning: a solve may pinch such a strip, or not --
+  tapered strips fold exactly, as the generated pleat layouts do), strips that
+  pinch: closer than ``pinch_ratio`` of it (the harness's own pinch limit,
+  ``ruling_min_ratio`` 0.05: the creases all but touch), and strips whose
+  rulings would cross: a developable strip
   spanning two creases held in place has its rulings p(s) -> q(t) where the
   two tangents and q - p are coplanar (det[p', q', q - p] = 0); where t(s)
-  stops increasing, neighbouring rulings cross inside the strip;
+  stops increasing, neighbouring rulings cross inside the strip (where the
+  two creases and the gap between them are coplanar to within
+  ``planar_twist`` the strip is planar and any line across it is a ruling:
+  the closest point stands in);
 * the fold each crease needs *in place* (it and its neighbours where drawn,
   independent of the target): the angle between the tangent planes of those
   two developable strips, and whether they meet compatibly -- the crease's
@@ -226,6 +233,8 @@ class StripCheck:
         gap_min / gap_mean.
     pinches : list of Span
         Where the gap falls below ``pinch_ratio`` of the mean (fractions along the first crease).
+    narrows : list of Span
+        Where it falls below ``narrow_ratio`` of the mean (a warning).
     ruling_angle_min : float
         Smallest angle between a ruling of the developable strip through both
         creases and the first crease, degrees (90 for a planar strip).
@@ -242,6 +251,7 @@ class StripCheck:
     gap_mean: float
     gap_ratio: float
     pinches: List[Span] = field(default_factory=list)
+    narrows: List[Span] = field(default_factory=list)
     ruling_angle_min: float = 90.0
     crossings: List[Span] = field(default_factory=list)
     ruling_share: float = 1.0
@@ -254,6 +264,7 @@ class StripCheck:
             "gap_mean": float(self.gap_mean),
             "gap_ratio": float(self.gap_ratio),
             "pinches": [s.as_dict() for s in self.pinches],
+            "narrows": [s.as_dict() for s in self.narrows],
             "ruling_angle_min": _plain(self.ruling_angle_min),
             "crossings": [s.as_dict() for s in self.crossings],
             "ruling_share": float(self.ruling_share),
@@ -361,6 +372,8 @@ class FoldabilityReport:
             extra = []
             if s.pinches:
                 extra.append("pinches at " + ", ".join(p.percent() for p in s.pinches))
+            elif s.narrows:
+                extra.append("narrows at " + ", ".join(p.percent() for p in s.narrows))
             if s.crossings:
                 extra.append("rulings cross at " + ", ".join(p.percent() for p in s.crossings))
             rulings = (
@@ -468,14 +481,17 @@ def _sign_changes(values, floor, closed):
 # ---------------------------------------------------------------------------
 
 
-def _strip_rulings(a_pts, a_tan, b_pts, b_tan, b_fractions, closed, planar_tol=1e-6, reach=2.5):
+def _strip_rulings(a_pts, a_tan, b_pts, b_tan, b_fractions, closed, planar_twist, reach=2.5):
     """Rulings of the developable strip through two creases held in place, from the samples of the first.
 
     A ruling from a(s) lands at b(t) where a'(s), b'(t) and b(t) - a(s) are
     coplanar; of the roots of det[a', b', b - a] along the second crease the
     one with the shortest ruling counts, if that is at most ``reach`` times
     the distance to the closest point.  Where both creases lie in one plane
-    (|det| / |b - a| < ``planar_tol`` everywhere) the closest point stands in.
+    (|det| / |b - a| < ``planar_twist`` radians everywhere along the second)
+    the closest point stands in: there every line across the strip is a
+    ruling, and the roots of a determinant that small are the ripples of the
+    sampled tangents, not rulings.
 
     Returns
     -------
@@ -493,7 +509,7 @@ def _strip_rulings(a_pts, a_tan, b_pts, b_tan, b_fractions, closed, planar_tol=1
     cross_ab = np.cross(a_tan[:, None, :], b_tan[None, :, :])  # (m, n, 3)
     f = np.einsum("mni,mni->mn", cross_ab, gap) / np.maximum(dist, _TINY)
     nearest = np.argmin(dist, axis=1)
-    planar = np.all(np.abs(f) < planar_tol, axis=1)
+    planar = np.all(np.abs(f) < planar_twist, axis=1)
     change = f[:, :-1] * f[:, 1:] < 0
     frac = f[:, :-1] / np.where(change, f[:, :-1] - f[:, 1:], 1.0)
     j = np.arange(f.shape[1] - 1)[None, :] + np.where(change, frac, 0.0)
@@ -514,7 +530,7 @@ def _strip_rulings(a_pts, a_tan, b_pts, b_tan, b_fractions, closed, planar_tol=1
     return t, valid, angle, ruling
 
 
-def in_place_folds(tangents, d1, d2, ahead, behind):
+def in_place_folds(tangents, d1, d2, ahead, behind, floor=0.0):
     """Fold angles and geodesic-curvature mismatch at a crease whose two strips have rulings ``ahead`` and ``behind``.
 
     Parameters
@@ -525,6 +541,11 @@ def in_place_folds(tangents, d1, d2, ahead, behind):
         First and second derivatives of the crease.
     ahead, behind : (m, 3) float
         Ruling vectors into the next strip and into the previous one.
+    floor : float
+        Curvature (1 / model units) below which the crease counts as
+        straight: the mismatch is measured against at least this, so that
+        it says nothing where a nearly straight crease's curvature, and with
+        it the ratio, is round-off.
 
     Returns
     -------
@@ -533,7 +554,7 @@ def in_place_folds(tangents, d1, d2, ahead, behind):
         (FOLD convention for a mesh whose normal is T x (towards the next
         crease): positive = valley).
     mismatch : (m,) float
-        |k_g(ahead) + k_g(behind)| / kappa: the two strips' geodesic curvatures
+        |k_g(ahead) + k_g(behind)| / max(kappa, floor): the two strips' geodesic curvatures
         of the crease, measured towards each strip, must be opposite for both
         strips to develop onto one flat sheet (0 for an exact fold).
     """
@@ -551,7 +572,7 @@ def in_place_folds(tangents, d1, d2, ahead, behind):
     sign = -np.sign(np.einsum("ij,ij->i", w_behind, normal))
     fold = sign * np.degrees(np.pi - opening)
     kg_sum = np.einsum("ij,ij->i", curvature, w_ahead) + np.einsum("ij,ij->i", curvature, w_behind)
-    return fold, np.abs(kg_sum) / np.maximum(kappa, _TINY)
+    return fold, np.abs(kg_sum) / np.maximum(kappa, max(floor, _TINY))
 
 
 def check_design(
@@ -559,7 +580,9 @@ def check_design(
     surface,
     samples=256,
     max_fold=150.0,
-    pinch_ratio=0.5,
+    pinch_ratio=0.05,
+    narrow_ratio=0.5,
+    planar_twist=1e-3,
     curvature_floor=0.02,
     alternation_share=0.9,
     mismatch_tol=0.05,
@@ -579,9 +602,20 @@ def check_design(
     max_fold : float
         Degrees: a crease asking for more cannot fold there.
     pinch_ratio : float
-        A strip pinches where its width falls below this fraction of its mean.
+        A strip pinches where its width falls below this fraction of its mean
+        (0.05, as the harness's ``ruling_min_ratio`` limit).
+    narrow_ratio : float
+        A strip narrows (a warning, not a verdict) where its width falls below
+        this fraction of its mean.
+    planar_twist : float
+        Radians: a strip whose creases' tangents and the gap between them are
+        coplanar to within this along the whole second crease is planar there
+        (1e-3: drawn curved-crease strips measure 0.03-0.2, the nearly
+        straight creases of a pleat on a hypar's asymptotic lines 2e-4-5e-4).
     curvature_floor : float
-        |kappa_n| x diagonal below this counts as zero (no bending by the surface).
+        |kappa_n| x diagonal below this counts as zero (no bending by the
+        surface), and kappa x diagonal below it as straight (the in-place
+        mismatch is measured against at least this curvature).
     alternation_share : float
         Consecutive creases alternate when they ask for opposite senses on at
         least this share of their (closest-point matched) samples.
@@ -605,7 +639,9 @@ def check_design(
     trees = [cKDTree(p) for _, p, _, _ in sampled]
 
     def rulings(i, j):
-        return _strip_rulings(sampled[i][1], tangents[i], sampled[j][1], tangents[j], sampled[j][0], closed)
+        return _strip_rulings(
+            sampled[i][1], tangents[i], sampled[j][1], tangents[j], sampled[j][0], closed, planar_twist
+        )
 
     ahead = [rulings(i, i + 1) for i in range(len(ordered) - 1)]
     behind = [None] + [rulings(i, i - 1) for i in range(1, len(ordered))]
@@ -633,7 +669,7 @@ def check_design(
         senses.append(product)
         label, share = _sense(product)
         both = ahead[i][1] & behind[i][1]
-        in_place, mismatch = in_place_folds(tangents[i], d1, d2, ahead[i][3], behind[i][3])
+        in_place, mismatch = in_place_folds(tangents[i], d1, d2, ahead[i][3], behind[i][3], floor)
         in_place[~both], mismatch[~both] = np.nan, np.nan
         magnitude = np.abs(in_place[both])
         in_label, in_share = _sense(np.where(both, np.sign(in_place) * (np.abs(in_place) >= 0.5), 0.0)[both])
@@ -675,6 +711,7 @@ def check_design(
         mean = float(gap.mean())
         ratio = gap / max(mean, _TINY)
         pinches = [_span(r, fractions, points, ratio, np.min, "gap") for r in _runs(ratio < pinch_ratio, closed)]
+        narrows = [_span(r, fractions, points, ratio, np.min, "gap") for r in _runs(ratio < narrow_ratio, closed)]
         t, valid, angle, _ = ahead[i]
         crossing = _crossings(t, valid, closed)
         crossings = [_span(r, fractions, points, angle, np.min, "crossing") for r in _runs(crossing, closed)]
@@ -685,6 +722,7 @@ def check_design(
                 gap_mean=mean,
                 gap_ratio=float(gap.min() / max(mean, _TINY)),
                 pinches=pinches,
+                narrows=narrows,
                 ruling_angle_min=float(angle[valid].min()) if valid.any() else float("nan"),
                 crossings=crossings,
                 ruling_share=float(valid.mean()),
@@ -716,6 +754,8 @@ def check_design(
             "samples": samples,
             "max_fold": max_fold,
             "pinch_ratio": pinch_ratio,
+            "narrow_ratio": narrow_ratio,
+            "planar_twist": planar_twist,
             "curvature_floor": curvature_floor,
             "alternation_share": alternation_share,
             "mismatch_tol": mismatch_tol,
@@ -790,7 +830,13 @@ def _advice(report):
         for p in s.pinches:
             lines.append(
                 f"creases {s.first} and {s.first + 1} come within {p.worst:.2f} of their mean spacing at "
-                f"{p.percent()} of crease {s.first}: spread them apart there"
+                f"{p.percent()} of crease {s.first}: the strip pinches; spread them apart there"
+            )
+        for p in [] if s.pinches else s.narrows:
+            lines.append(
+                f"creases {s.first} and {s.first + 1} come within {p.worst:.2f} of their mean spacing at "
+                f"{p.percent()} of crease {s.first}: a fold may pinch the strip there (the report's "
+                f"ruling_min_ratio says); if it does, spread them apart there"
             )
         if s.ruling_share < 0.5:
             lines.append(

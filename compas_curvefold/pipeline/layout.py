@@ -17,6 +17,7 @@ from dataclasses import replace
 from compas_curvefold.errors import InputError
 from compas_curvefold.exact.refine import refine_layout
 from compas_curvefold.exact.settings import ExactResult
+from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.curves import prepare_creases
 from compas_curvefold.geometry.layout import Layout
 from compas_curvefold.geometry.layout import LayoutSettings
@@ -86,8 +87,9 @@ def generate_layout(surface, settings=None, divisions=32, units="Meters", name="
         found.append(f"refined into an exact pleat in {refined.solved.seconds:.1f} s")
     else:
         found.append(f"the refinement did not converge in {refined.solved.seconds:.1f} s: the layout is no exact pleat")
-        try:
-            prepare_creases(refined.curves)
+        polylines = refined.solved.mesh.vertices[refined.solved.mesh.rows]
+        try:  # the solve's own crease polylines: the written curves smooth them
+            prepare_creases([CreaseCurve(p, closed=c.closed, name=c.name) for p, c in zip(polylines, refined.curves)])
         except InputError as error:
             raise InputError(
                 f"the {traced.settings.family} layout did not refine into an exact pleat and its refined creases "

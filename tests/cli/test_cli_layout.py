@@ -8,10 +8,13 @@ import rhino3dm
 
 from compas_curvefold.cli.main import main
 from compas_curvefold.geometry import pattern as patterns
+from compas_curvefold.geometry.foldability import check_design
 from compas_curvefold.geometry.layout import LayoutSettings
+from compas_curvefold.io.rhino.write import write_model_3dm
 from compas_curvefold.pipeline.cases import strong_hypar
 from compas_curvefold.pipeline.fold import fold
 from compas_curvefold.pipeline.layout import generate_layout
+from compas_curvefold.pipeline.model import model_from_3dm
 from compas_curvefold.pipeline.model import model_from_pattern
 
 
@@ -41,6 +44,22 @@ def test_the_layout_folds_exactly_where_it_is_drawn(strong_hypar_layout):
     assert report["crease_deviation_max"] <= 0.005
     assert report["surface_gain_rms"] >= 2.0  # twice as close to the target as a flat sheet
     assert report["ruling_min_ratio"] >= 0.5 and report["self_intersections"] == 0
+
+
+def test_check_reports_the_layout_foldable_in_place_with_the_folds_of_its_fold(strong_hypar_layout, tmp_path, capsys):
+    """Its strips are planar to 5e-4 rad (creases near the hypar's straight asymptotic lines): no spurious rulings."""
+    path = tmp_path / "design.3dm"
+    write_model_3dm(path, strong_hypar_layout.model)
+    assert main(["check", str(path)]) == 0
+    assert capsys.readouterr().out.strip().splitlines()[-1] == "foldable in place"
+    model = model_from_3dm(path)
+    report = check_design(model.curves, model.surface)
+    assert report.alternates and all(s.ruling_share == 1.0 and not s.crossings for s in report.strips)
+    folds = fold(model, divisions=16, mode="exact").report["crease_folds"]
+    assert len(folds) == len(report.creases) == 8
+    for crease, folded in zip(report.creases, folds):
+        assert crease.in_place_min >= 5.0  # a real pleat: not a flat sheet
+        assert crease.in_place_median == pytest.approx(folded["median"], abs=0.5)
 
 
 def test_no_strip_of_the_layout_pinches(strong_hypar_layout):
@@ -176,3 +195,33 @@ def test_a_target_read_from_a_3dm_file_in_millimetres(tmp_path, capsys):
     assert model.units == "Millimeters" and len(model.curves) == 6
     assert 400.0 < max(np.ptp(np.concatenate([c.points for c in model.curves]), axis=0)[:2]) < 700.0
     assert "limits" in capsys.readouterr().out.splitlines()[-1]
+
+
+def test_the_written_creases_smooth_the_pleats_ripple_without_leaving_it():
+    """On the 8.8 % saddle with 16 creases the solve's polylines ripple with its coarse level's vertices.
+
+    Splines through them made the check read crossing rulings into every strip;
+    the written smoothing splines stay within 2e-4 of the diagonal of the
+    polylines and read as foldable in place, with the fold of the solve.
+    """
+    from compas_curvefold.geometry.surfaces import saddle
+    from compas_curvefold.mesh.topology import crease_edges
+    from compas_curvefold.mesh.topology import crease_hinges
+    from compas_curvefold.metrics.measures import dihedral_angles
+
+    generated = generate_layout(saddle(1.0, 0.15), LayoutSettings(creases=16), divisions=32)
+    mesh = generated.solved.mesh
+    polylines = mesh.vertices[mesh.rows]
+    diagonal = np.linalg.norm(np.ptp(mesh.vertices, axis=0))
+    for curve, polyline in zip(generated.model.curves, polylines):
+        a, b = curve.points[:-1], curve.points[1:]  # the written curve's dense polyline
+        t = np.einsum("pij,ij->pi", polyline[:, None] - a, b - a) / np.einsum("ij,ij->i", b - a, b - a)
+        feet = a + np.clip(t, 0.0, 1.0)[..., None] * (b - a)
+        assert np.linalg.norm(polyline[:, None] - feet, axis=2).min(axis=1).max() <= 2e-4 * diagonal
+    report = check_design(generated.model.curves, generated.model.surface)
+    assert report.foldable_in_place and not any(s.crossings for s in report.strips)
+    angle, _ = dihedral_angles(mesh.vertices, *crease_hinges(mesh))
+    curve = np.asarray(mesh.edge_curve)[crease_edges(mesh)]
+    for crease in report.creases:
+        folded = np.degrees(np.median(np.abs(angle[curve == crease.index])))
+        assert crease.in_place_median == pytest.approx(folded, abs=0.5)

@@ -6,6 +6,7 @@ import time
 import numpy as np
 import pytest
 
+from compas_curvefold.cli.check import verdict
 from compas_curvefold.geometry.curves import CreaseCurve
 from compas_curvefold.geometry.foldability import check_design
 from compas_curvefold.geometry.foldability import curvedness
@@ -121,24 +122,35 @@ def test_arcs_on_the_hypar_report_no_span_that_cannot_fold():
     assert not any(s.pinches or s.crossings for s in report.strips)
 
 
-def test_converging_creases_pinch():
-    plane = HyparSurface(size=2.0, height=0.0)
+def _converging(start):
+    """Three straight creases on a plane; the second starts ``start`` above the first and runs away from it."""
     x = np.linspace(-0.8, 0.8, 513)
     zero = np.zeros_like(x)
-    curves = [
+    return [
         CreaseCurve(np.column_stack([x, zero - 0.5, zero])),
-        CreaseCurve(np.column_stack([x, -0.45 + 0.2 * (x + 0.8), zero])),
+        CreaseCurve(np.column_stack([x, -0.5 + start + 0.2 * (x + 0.8), zero])),
         CreaseCurve(np.column_stack([x, 0.4 + 0.2 * (x + 0.8), zero])),
     ]
-    report = check_design(curves, plane)
-    pinched = [s for s in report.strips if s.pinches]
-    assert len(pinched) == 1
-    (strip,) = pinched
-    assert strip.gap_ratio < 0.5
-    ends = {strip.pinches[0].start, strip.pinches[0].end}
+
+
+def test_converging_creases_narrow_a_strip_without_stopping_the_fold():
+    report = check_design(_converging(0.05), HyparSurface(size=2.0, height=0.0))
+    (strip,) = [s for s in report.strips if s.narrows]
+    assert 0.05 < strip.gap_ratio < 0.5 and not strip.pinches
+    ends = {strip.narrows[0].start, strip.narrows[0].end}
     assert 0.0 in ends or 1.0 in ends  # where the creases converge
+    assert report.foldable  # a tapered strip folds (the generated pleat layouts taper to a tenth)
     assert not any(s.crossings for s in report.strips)
-    assert any("come within" in line for line in report.advice)
+    assert any("a fold may pinch the strip" in line for line in report.advice)
+
+
+def test_creases_that_all_but_touch_pinch():
+    report = check_design(_converging(0.003), HyparSurface(size=2.0, height=0.0))
+    (strip,) = [s for s in report.strips if s.pinches]
+    assert strip.gap_ratio < 0.05
+    assert not report.foldable
+    assert verdict(report.as_dict()) == f"not foldable: strips {strip.first}-{strip.first + 1} pinch"
+    assert any("the strip pinches; spread them apart" in line for line in report.advice)
 
 
 def test_the_known_exact_fold_is_recovered_in_place():
