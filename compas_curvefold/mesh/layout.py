@@ -179,21 +179,29 @@ def refine_layout(points, faces, flat, iterations=3):
 
     The face-by-face layout places every vertex once, so the folded mesh's
     round-off (its last 1e-14 of angle defect) piles up along the spanning
-    tree onto the faces off it.  Least squares on all the relative lengths
-    at once, ``sum ((|q_b - q_a| - l_ab) / l_ab)^2`` over the edges and
-    diagonals of every face, spreads it instead: on an exactly developable
-    mesh the residuals fall to round-off in a step or two.  The residuals
-    are relative because the strips' quads are long and thin (rulings a
-    seventh of the sheet long, edges along the creases a divisions-th):
-    absolute least squares gives every length the same share of the
-    folded mesh's round-off, which on the short edges of 6 x 20480
-    divisions is a relative drift of 5e-9; relative least squares lets the
-    long lengths take it, and the drift falls to 7e-12, the float64
-    resolution of the short edges' flat coordinates (their spacing over the
-    edge's length).  A step is kept when it lowers the largest relative
-    residual (the drift of the edges and diagonals).  The first layout
-    vertex stays put (two coordinates) and so does the coordinate across
-    the longest edge from it (the rotation), so the steps are well defined.
+    tree onto the faces off it.  Least squares on all the lengths at once,
+    over the edges and diagonals of every face, spreads it instead, in two
+    rounds of up to ``iterations`` steps each, every step kept only when it
+    lowers the round's largest residual:
+
+    * on the lengths, ``sum (|q_b - q_a| - l_ab)^2``: well conditioned, it
+      brings even a million vertices' face-by-face layout (drift 2e-2 on
+      6 x 166,666 divisions) to 5e-5 in three steps, and a smaller mesh's to
+      round-off of the lengths in one or two;
+    * on the relative lengths, ``sum ((|q_b - q_a| - l_ab) / l_ab)^2``: the
+      strips' quads are long and thin (rulings a seventh of the sheet long,
+      edges along the creases a divisions-th), and the first round gives
+      every length the same absolute share of the folded mesh's round-off,
+      a relative drift of 5e-9 on the short edges of 6 x 20480 divisions;
+      this round lets the long lengths take it, down to 7e-12, the float64
+      resolution of the short edges' flat coordinates (their spacing over
+      the edge's length).  Its normal equations are worse conditioned by
+      the square of the lengths' ratio: at a million vertices only its first
+      step helps (5e-5 to 2.5e-5).
+
+    The first layout vertex stays put (two coordinates) and so does the
+    coordinate across the longest edge from it (the rotation), so the steps
+    are well defined.
 
     Parameters
     ----------
@@ -203,13 +211,12 @@ def refine_layout(points, faces, flat, iterations=3):
     flat : (n, 2) float
         The layout to refine (:func:`lay_out_faces`), model units.
     iterations : int
-        Gauss-Newton steps (each one sparse factorisation); the steps stop
-        at the first that does not lower the drift.
+        Gauss-Newton steps of each round (each one sparse factorisation).
 
     Returns
     -------
     (n, 2) float
-        The refined layout; the input where a step does not lower the residual.
+        The refined layout; the input where no step lowers the residuals.
     """
     points, faces = np.asarray(points, dtype=float), np.asarray(faces)
     flat = np.asarray(flat, dtype=float)[:, :2].copy()
@@ -227,26 +234,28 @@ def refine_layout(points, faces, flat, iterations=3):
     keep = np.ones(2 * len(flat), dtype=bool)
     keep[[2 * anchor, 2 * anchor + 1, 2 * turn + fixed_axis]] = False
     columns = np.cumsum(keep) - 1
+    rows = np.repeat(np.arange(len(pairs)), 4)
+    cols = np.stack([2 * a, 2 * a + 1, 2 * b, 2 * b + 1], axis=1).ravel()
+    use = keep[cols]
 
-    def residuals(q):
-        return (np.linalg.norm(q[b] - q[a], axis=1) - rest) / rest
+    for scale in (np.ones_like(rest), rest):
 
-    for _ in range(int(iterations)):
-        r = residuals(flat)
-        d = flat[b] - flat[a]
-        u = d / (np.linalg.norm(d, axis=1) * rest)[:, None]
-        rows = np.repeat(np.arange(len(pairs)), 4)
-        cols = np.stack([2 * a, 2 * a + 1, 2 * b, 2 * b + 1], axis=1).ravel()
-        vals = np.concatenate([-u, u], axis=1).ravel()
-        use = keep[cols]
-        J = sp.csc_matrix((vals[use], (rows[use], columns[cols[use]])), shape=(len(pairs), int(keep.sum())))
-        step = splu((J.T @ J).tocsc()).solve(-(J.T @ r))
-        trial = flat.ravel().copy()
-        trial[keep] += step
-        trial = trial.reshape(-1, 2)
-        if not np.abs(residuals(trial)).max() < np.abs(r).max():
-            break
-        flat = trial
+        def residuals(q, scale=scale):
+            return (np.linalg.norm(q[b] - q[a], axis=1) - rest) / scale
+
+        for _ in range(int(iterations)):
+            r = residuals(flat)
+            d = flat[b] - flat[a]
+            u = d / (np.linalg.norm(d, axis=1) * scale)[:, None]
+            vals = np.concatenate([-u, u], axis=1).ravel()
+            J = sp.csc_matrix((vals[use], (rows[use], columns[cols[use]])), shape=(len(pairs), int(keep.sum())))
+            step = splu((J.T @ J).tocsc()).solve(-(J.T @ r))
+            trial = flat.ravel().copy()
+            trial[keep] += step
+            trial = trial.reshape(-1, 2)
+            if not np.abs(residuals(trial)).max() < np.abs(r).max():
+                break
+            flat = trial
     return flat
 
 
