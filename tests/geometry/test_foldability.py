@@ -194,3 +194,12 @@ def test_curvedness_of_a_plane_and_of_a_tilted_circle():
     assert curvedness([circle]) < 1e-12
     bent = np.column_stack([np.cos(t), np.sin(t), 0.3 * np.cos(2 * t)])
     assert curvedness([bent]) == pytest.approx(0.3 / np.linalg.norm([2.0, 2.0, 0.6]), rel=1e-6)
+
+
+def test_a_strip_pinches_where_the_harness_calls_a_ruling_pinched():
+    import inspect
+
+    from compas_curvefold.metrics.limits import LIMITS
+
+    default = inspect.signature(check_design).parameters["pinch_ratio"].default
+    assert LIMITS["exact"]["ruling_min_ratio"] == (">=", default)
