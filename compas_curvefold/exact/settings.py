@@ -60,8 +60,10 @@ class ExactSettings(Settings):
     width_min : float
         Smallest width of a strip across it, each corner of a quad to the
         line of the opposite crease edge, as a fraction of the same distance
-        in the untouched mesh; with weight ``spacing`` (0: no bound; the
-        layout refinement sets it, so that strips cannot taper into wedges).
+        in the untouched mesh; with weight ``spacing`` (0: no bound, the
+        default, which the layout refinement keeps: a bound keeps its
+        strips from tapering into wedges at the price of deeper folds,
+        ``exact/refine.py``).
     corner : float
         Weight of the corner bound: a quad corner whose sine falls under
         ``corner_min`` is pushed back (0: off, the default of a cold solve;
