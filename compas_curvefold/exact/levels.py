@@ -58,7 +58,9 @@ tolerance:
    do not cross) and the constraints hold to ``optimise_tol``; ``mu``
    follows the ratio of actual to predicted decrease.  It stops when the
    objective's relative decrease or the step falls below its tolerance (on
-   a refined level also after a few rejected steps in a row).
+   a refined level also after a few rejected steps in a row; it takes no
+   step where the damping leaves none that could lower the objective by
+   ``objective_tol``, as on the fine levels of large meshes).
 3. **Final projection**: the quads' scales fixed afresh, Gauss-Newton on
    ``c`` alone with minimum-norm steps (damped only when a step does not
    lower the residual), until planarity

@@ -239,16 +239,19 @@ def corrected(level, log, x, correct, bound):
     return project(level, log, x, tol, 8)
 
 
-def optimise(level, log, x, mu, patience, limit=None):
+def optimise(level, log, x, mu, patience, limit=None, skip_negligible=False):
     """SQP steps from a point that meets the constraints to ``optimise_tol``.
 
     Starts with damping ``mu`` and gives up after ``patience`` rejected
     steps in a row (or when ``mu`` passes 1e10), or after ``limit`` tries
     (default ``settings.max_iterations``); returns the positions and the
-    last damping.
+    last damping.  With ``skip_negligible`` it takes no step where
+    :func:`negligible` holds at the start.
     """
     s = level.settings
     r, J = level.objective(x)
+    if skip_negligible and negligible(J, r, mu, s.objective_tol):
+        return x, mu
     c, A = level.constraints(x)
     f = 0.5 * float(r @ r)
     rejected = 0
@@ -275,6 +278,19 @@ def optimise(level, log, x, mu, patience, limit=None):
         if decrease <= s.objective_tol or step <= s.step_tol:
             return x, mu
     return x, mu
+
+
+def negligible(J, r, mu, objective_tol):
+    """No SQP step with damping ``mu`` could lower the objective ``r . r / 2`` by ``objective_tol`` of itself.
+
+    The step of least ``|r + J dx|^2 / 2 + mu |dx|^2 / 2`` within the
+    linearised constraints lowers that model by at most ``|J^T r|^2 / (2 mu)``.
+    A refined level starts near its optimum with the damping the level below
+    ended with; where this bound holds, its SQP would take one step that
+    ends it (or none), at the cost of a factorisation of the level's size.
+    """
+    gradient = J.T @ r
+    return float(gradient @ gradient) <= mu * objective_tol * float(r @ r)
 
 
 def polish(level, log, x, objective=None):
@@ -351,7 +367,7 @@ def follow_homotopy(level, x, steps):
 
 
 def best_of(runs, log, mu, patience=np.inf, homotopy=0):
-    """Projection (along a homotopy of ``homotopy`` steps, if any) and SQP from every start.
+    """Projection (along a homotopy of ``homotopy`` steps, if any) and SQP (unless :func:`negligible`) from every start.
 
     Parameters
     ----------
@@ -387,7 +403,7 @@ def best_of(runs, log, mu, patience=np.inf, homotopy=0):
         x, residual = project(level, log, x, s.optimise_tol, int(s.max_iterations), phase=0)
         ended = mu
         if residual <= s.optimise_tol:
-            x, ended = optimise(level, log, x, mu, patience)
+            x, ended = optimise(level, log, x, mu, patience, skip_negligible=True)
         met = residual <= s.optimise_tol
         objective = value(level, x) if met else np.inf
         key = (not (met and sound(level, x)), objective, residual)

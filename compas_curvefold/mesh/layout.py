@@ -174,15 +174,18 @@ def layout_face(mesh, x):
     return face - face % columns + turn
 
 
-def refine_layout(points, faces, flat, iterations=3):
+def refine_layout(points, faces, flat, iterations=10):
     """A flat layout brought to the folded lengths of every edge and face diagonal by Gauss-Newton steps.
 
     The face-by-face layout places every vertex once, so the folded mesh's
     round-off (its last 1e-14 of angle defect) piles up along the spanning
     tree onto the faces off it.  Least squares on all the lengths at once,
     over the edges and diagonals of every face, spreads it instead, in two
-    rounds of up to ``iterations`` steps each, every step kept only when it
-    lowers the round's largest residual:
+    rounds of up to ``iterations`` steps each, every step kept when it
+    lowers the round's sum of squares (what the steps minimise; a first step
+    can raise the largest residual while it lowers the rest, as on a million
+    vertices) and the round going on while the steps halve it, each round
+    passing on its layout of least largest residual:
 
     * on the lengths, ``sum (|q_b - q_a| - l_ab)^2``: well conditioned, it
       brings even a million vertices' face-by-face layout (drift 2e-2 on
@@ -243,8 +246,9 @@ def refine_layout(points, faces, flat, iterations=3):
         def residuals(q, scale=scale):
             return (np.linalg.norm(q[b] - q[a], axis=1) - rest) / scale
 
+        r = residuals(flat)
+        best, best_max = flat, np.abs(r).max()
         for _ in range(int(iterations)):
-            r = residuals(flat)
             d = flat[b] - flat[a]
             u = d / (np.linalg.norm(d, axis=1) * scale)[:, None]
             vals = np.concatenate([-u, u], axis=1).ravel()
@@ -253,9 +257,16 @@ def refine_layout(points, faces, flat, iterations=3):
             trial = flat.ravel().copy()
             trial[keep] += step
             trial = trial.reshape(-1, 2)
-            if not np.abs(residuals(trial)).max() < np.abs(r).max():
+            r_trial = residuals(trial)
+            if not r_trial @ r_trial < r @ r:
                 break
-            flat = trial
+            halved = r_trial @ r_trial <= 0.5 * (r @ r)
+            flat, r = trial, r_trial
+            if np.abs(r).max() < best_max:
+                best, best_max = flat, np.abs(r).max()
+            if not halved:
+                break
+        flat = best
     return flat
 
 

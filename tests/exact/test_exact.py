@@ -19,6 +19,8 @@ from compas_curvefold.exact.levels import develop_exact
 from compas_curvefold.exact.levels import fold_senses
 from compas_curvefold.exact.levels import pleated_start
 from compas_curvefold.exact.objective import Objective
+from compas_curvefold.exact.phases import Log
+from compas_curvefold.exact.phases import optimise
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry import pattern
 from compas_curvefold.geometry import surfaces
@@ -415,6 +417,36 @@ def test_the_solve_refines_level_by_level_and_records_them():
     levels = sorted(set(result.history["divisions"]))
     assert levels == [16.0, 32.0] and result.history["divisions"][-1] == 32.0
     assert result.converged and result.mesh.vertices.shape == mesh.vertices.shape
+
+
+def test_negligible_bounds_the_model_decrease_of_every_damped_sqp_step(solved):
+    from compas_curvefold.exact.levels import _level
+    from compas_curvefold.exact.levels import _Scale
+    from compas_curvefold.exact.linalg import kkt_step
+    from compas_curvefold.exact.phases import negligible
+
+    mesh, curves, result = solved["saddle-bump-arcs"]
+    scale = _Scale(np.concatenate([c.points for c in curves]))
+    scaled = [CreaseCurve(scale(c.points, inverse=True)) for c in curves]
+    x = scale(result.mesh.vertices, inverse=True)
+    design = scale(mesh.vertices, inverse=True) + [0.0, 0.0, 0.02]  # the creases lifted off the fold
+    level = _level(mesh.with_vertices(scale(design)), scaled, scale, x, result.settings, None, x)
+    r, J = level.objective(x)
+    c, A = level.constraints(x)
+    bound = float((J.T @ r) @ (J.T @ r))
+    f = 0.5 * float(r @ r)
+    skipped = []
+    for mu in 10.0 ** np.arange(-2.0, 9.0):
+        _, predicted, _ = kkt_step(J, r, A, c, mu, 1e-12)
+        assert -predicted <= (1.0 + 1e-6) * bound / (2.0 * mu)
+        if negligible(J, r, mu, 1e-3):
+            assert -predicted <= 1e-3 * f  # where the bound says no step gains objective_tol, the step gains less
+            skipped.append(mu)
+    assert 0 < len(skipped) < 11 and skipped[-1] == 1e8  # some dampings, the largest ones
+    # the SQP started at such a damping takes no step and keeps the damping
+    log = Log(0.0)
+    same, mu = optimise(level, log, x, skipped[0], 3, skip_negligible=True)
+    assert same is x and mu == skipped[0] and log.iterations == 0
 
 
 def test_closely_spaced_creases_fold_with_a_deeper_pleat():

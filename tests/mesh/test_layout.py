@@ -33,3 +33,15 @@ def test_refined_layout_keeps_the_short_edges_of_thin_quads_at_round_off_despite
     refined = refine_layout(folded, faces, flat)
     assert metrics.edge_length_drift(folded, refined, edges).max() < 1e-12
     assert metrics.edge_length_drift(folded, refined, diagonals).max() < 1e-12
+
+
+def test_a_step_that_raises_the_largest_residual_is_kept_when_it_lowers_the_sum_of_squares():
+    points, faces = thin_grid(3, 40, 0.3)
+    edges, _ = topology.edges_from_faces(faces)
+    exact = lay_out_faces(points, faces, start=0)
+    flat = exact + 3e-3 * np.random.default_rng(1).standard_normal(exact.shape)  # a quarter of the short edges
+    assert metrics.edge_length_drift(points, flat, edges).max() > 0.5
+    # its first step raises the largest residual: alone, the layout of least largest residual is the input
+    assert np.array_equal(refine_layout(points, faces, flat, 1), flat)
+    # the steps after it bring every length to round-off
+    assert metrics.edge_length_drift(points, refine_layout(points, faces, flat), edges).max() < 1e-12
