@@ -184,13 +184,18 @@ def refine_layout(points, faces, flat, iterations=10):
     rounds of up to ``iterations`` steps each, every step kept when it
     lowers the round's sum of squares (what the steps minimise; a first step
     can raise the largest residual while it lowers the rest, as on a million
-    vertices) and the round going on while the steps halve it, each round
-    passing on its layout of least largest residual:
+    vertices), the round going on while the steps halve the sum or lower the
+    largest residual, each round passing on its
+    layout with the fewest faces turned against the others (a mesh that is
+    not developable has only a least-squares layout, which can turn faces
+    over) and then the least largest residual:
 
-    * on the lengths, ``sum (|q_b - q_a| - l_ab)^2``: well conditioned, it
-      brings even a million vertices' face-by-face layout (drift 2e-2 on
-      6 x 166,666 divisions) to 5e-5 in three steps, and a smaller mesh's to
-      round-off of the lengths in one or two;
+    * on the lengths, ``sum (|q_b - q_a| - l_ab)^2``: it brings a mesh's
+      face-by-face layout to round-off of the lengths in one or two steps up
+      to half a million vertices; at a million (6 x 166,666 divisions, drift
+      2e-2 face by face) its steps converge only linearly (about fourfold in
+      the largest residual a step, the first raising it) and the round takes
+      all its steps, to a drift near 1e-5;
     * on the relative lengths, ``sum ((|q_b - q_a| - l_ab) / l_ab)^2``: the
       strips' quads are long and thin (rulings a seventh of the sheet long,
       edges along the creases a divisions-th), and the first round gives
@@ -199,8 +204,8 @@ def refine_layout(points, faces, flat, iterations=10):
       this round lets the long lengths take it, down to 7e-12, the float64
       resolution of the short edges' flat coordinates (their spacing over
       the edge's length).  Its normal equations are worse conditioned by
-      the square of the lengths' ratio: at a million vertices only its first
-      step helps (5e-5 to 2.5e-5).
+      the square of the lengths' ratio: at a million vertices its steps help
+      little or not at all.
 
     The first layout vertex stays put (two coordinates) and so does the
     coordinate across the longest edge from it (the rotation), so the steps
@@ -241,13 +246,19 @@ def refine_layout(points, faces, flat, iterations=10):
     cols = np.stack([2 * a, 2 * a + 1, 2 * b, 2 * b + 1], axis=1).ravel()
     use = keep[cols]
 
+    sense = 1.0 if np.count_nonzero(face_areas_signed(flat, faces) > 0) >= len(faces) / 2 else -1.0
+
+    def turned(q):
+        """Faces of layout q turned against most faces of the input."""
+        return np.count_nonzero(sense * face_areas_signed(q, faces) <= 0.0)
+
     for scale in (np.ones_like(rest), rest):
 
         def residuals(q, scale=scale):
             return (np.linalg.norm(q[b] - q[a], axis=1) - rest) / scale
 
         r = residuals(flat)
-        best, best_max = flat, np.abs(r).max()
+        best, best_key = flat, (turned(flat), np.abs(r).max())
         for _ in range(int(iterations)):
             d = flat[b] - flat[a]
             u = d / (np.linalg.norm(d, axis=1) * scale)[:, None]
@@ -260,11 +271,12 @@ def refine_layout(points, faces, flat, iterations=10):
             r_trial = residuals(trial)
             if not r_trial @ r_trial < r @ r:
                 break
-            halved = r_trial @ r_trial <= 0.5 * (r @ r)
+            key = (turned(trial), np.abs(r_trial).max())
+            going_on = r_trial @ r_trial <= 0.5 * (r @ r) or key[1] < np.abs(r).max()
             flat, r = trial, r_trial
-            if np.abs(r).max() < best_max:
-                best, best_max = flat, np.abs(r).max()
-            if not halved:
+            if key < best_key:
+                best, best_key = flat, key
+            if not going_on:
                 break
         flat = best
     return flat
