@@ -146,10 +146,15 @@ def central_face(mesh):
     return (strips // 2) * columns + columns // 2
 
 
+def _majority_sense(flat, faces):
+    """+1 when most faces of a flat pattern run counter-clockwise (ties included), else -1."""
+    areas = face_areas_signed(flat, faces)
+    return -1.0 if np.count_nonzero(areas < 0) > np.count_nonzero(areas > 0) else 1.0
+
+
 def counter_clockwise(flat, faces):
     """The flat pattern mirrored in x when most of its faces run clockwise."""
-    areas = face_areas_signed(flat, faces)
-    if np.count_nonzero(areas < 0) > np.count_nonzero(areas > 0):
+    if _majority_sense(flat, faces) < 0:
         return flat * np.array([-1.0, 1.0])
     return flat
 
@@ -185,10 +190,10 @@ def refine_layout(points, faces, flat, iterations=10):
     lowers the round's sum of squares (what the steps minimise; a first step
     can raise the largest residual while it lowers the rest, as on a million
     vertices), the round going on while the steps halve the sum or lower the
-    largest residual, each round passing on its
-    layout with the fewest faces turned against the others (a mesh that is
-    not developable has only a least-squares layout, which can turn faces
-    over) and then the least largest residual:
+    largest residual, each round passing on its layout with the fewest faces
+    turned against the others (a mesh that is not developable has only a
+    least-squares layout, which can turn faces over) and then the least
+    largest residual:
 
     * on the lengths, ``sum (|q_b - q_a| - l_ab)^2``: it brings a mesh's
       face-by-face layout to round-off of the lengths in one or two steps up
@@ -246,7 +251,7 @@ def refine_layout(points, faces, flat, iterations=10):
     cols = np.stack([2 * a, 2 * a + 1, 2 * b, 2 * b + 1], axis=1).ravel()
     use = keep[cols]
 
-    sense = 1.0 if np.count_nonzero(face_areas_signed(flat, faces) > 0) >= len(faces) / 2 else -1.0
+    sense = _majority_sense(flat, faces)
 
     def turned(q):
         """Faces of layout q turned against most faces of the input."""
