@@ -51,8 +51,6 @@ from compas_curvefold.exact import phases
 from compas_curvefold.exact.constraints import Constraints
 from compas_curvefold.exact.levels import develop_exact
 from compas_curvefold.exact.linalg import Factoriser
-from compas_curvefold.exact.linalg import _factor
-from compas_curvefold.exact.linalg import saddle_matrix
 from compas_curvefold.exact.objective import Objective
 from compas_curvefold.exact.settings import ExactSettings
 from compas_curvefold.geometry import pattern
@@ -267,13 +265,13 @@ class _Recording(Factoriser):
 
     systems = []
 
-    def __call__(self, kind, H, A, delta):
-        _Recording.systems.append((id(self), kind, H, A, delta))
-        return super().__call__(kind, H, A, delta)
+    def factor(self, kind, upper):
+        _Recording.systems.append((id(self), kind, upper.copy()))  # the solve rewrites its values in place
+        return super().factor(kind, upper)
 
 
 def recorded_systems(count, divisions):
-    """Every (level, kind, H, A, delta) one exact solve of ``hypar_arcs(count, divisions)`` factorises, in order."""
+    """Every (level, kind, upper triangle) one exact solve of ``hypar_arcs(count, divisions)`` factorises, in order."""
     mesh, curves, surface = hypar_arcs(count, divisions)
     _Recording.systems = []
     phases.Factoriser, original = _Recording, phases.Factoriser
@@ -287,15 +285,12 @@ def recorded_systems(count, divisions):
 def factorise_all(systems, method, reuse=True):
     """Seconds to factorise and solve every system, one factoriser per level (a new one per system without reuse)."""
     rng = np.random.default_rng(3)
-    rhs = [rng.standard_normal(H.shape[0] + A.shape[0]) for _, _, H, A, _ in systems]
+    rhs = [rng.standard_normal(upper.shape[0]) for _, _, upper in systems]
     factorisers = {}
     clock = time.perf_counter()
-    for (level, kind, H, A, delta), b in zip(systems, rhs):
-        if method == "superlu":
-            _factor(saddle_matrix(H, A, delta)).solve(b)
-            continue
-        factoriser = factorisers.setdefault(level, Factoriser("qdldl")) if reuse else Factoriser("qdldl")
-        factoriser(kind, H, A, delta)(b)
+    for (level, kind, upper), b in zip(systems, rhs):
+        factoriser = factorisers.setdefault(level, Factoriser(method)) if reuse else Factoriser(method)
+        factoriser.factor(kind, upper)(b)
     return time.perf_counter() - clock
 
 
@@ -311,7 +306,7 @@ def linear_algebra_table(count, divisions_list):
         superlu = factorise_all(systems, "superlu")
         reused = factorise_all(systems, "qdldl")
         fresh = factorise_all(systems, "qdldl", reuse=False)
-        largest = max(H.shape[0] + A.shape[0] for _, _, H, A, _ in systems)
+        largest = max(upper.shape[0] for _, _, upper in systems)
         print(
             f"| {count} x {divisions} | {vertices} | {len(systems)} | {superlu:.2f} | {reused:.2f} "
             f"({superlu / reused:.1f}x) | {fresh:.2f} ({superlu / fresh:.1f}x) | {largest} |"

@@ -43,7 +43,10 @@ def one_blas_thread(function):
     warm update of 774 vertices takes the same wall time on one thread at
     half the CPU (so it keeps its pace when the other core is busy), and a
     cold solve of 12k vertices is faster on one.  The previous limits are
-    restored on return.
+    restored on return.  The limit is the process's, and a thread other than
+    the main one cannot change it once the main thread has set one: a server
+    that solves in request threads holds it in its main thread instead
+    (:func:`~compas_curvefold.grasshopper.hops.server.serve_until_stopped`).
     """
 
     @wraps(function)
@@ -88,6 +91,15 @@ class _Assembler:
 def _factor(matrix):
     """Sparse LU of a structurally symmetric matrix (minimum degree on A^T + A, diagonal pivots)."""
     return splu(matrix, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+
+
+def _symmetric(upper):
+    """The full csc matrix of a symmetric matrix given by its upper triangle (explicit zeros kept)."""
+    upper = upper.tocoo()
+    off = upper.row != upper.col
+    rows = np.concatenate([upper.row, upper.col[off]])
+    cols = np.concatenate([upper.col, upper.row[off]])
+    return sp.csc_matrix((np.concatenate([upper.data, upper.data[off]]), (rows, cols)), shape=upper.shape)
 
 
 def _canonical(matrix):
@@ -211,10 +223,20 @@ class Factoriser:
         Raises RuntimeError when the matrix is singular to working precision
         (a zero pivot).
         """
+        return self.factor(kind, saddle_upper(H, A, delta))
+
+    def factor(self, kind, upper):
+        """Factorise the symmetric matrix whose upper triangle is ``upper`` (canonical csc, :func:`saddle_upper`).
+
+        Returns ``solve(rhs)``; raises RuntimeError where a fresh
+        factorisation meets a zero pivot.  qdldl's refactorisation on a kept
+        analysis does not report one: its solve is then wrong, which the
+        solve's callers catch, as they accept no step that the constraints
+        and the objective evaluated at it do not confirm.
+        """
         self.factorisations += 1
         if self.method == "superlu":
-            return _factor(saddle_matrix(H, A, delta)).solve
-        upper = saddle_upper(H, A, delta)
+            return _factor(_symmetric(upper)).solve
         pattern = self._patterns.get(kind)
         data = None if pattern is None else pattern.values(upper)
         if data is None:
@@ -255,17 +277,9 @@ def factor_saddle(H, A, delta, target=None, factoriser=None, kind="saddle"):
         ``solve(top, bottom)``: the (n,) upper part of the solution for the
         right-hand side ``[top, bottom]``.
     """
-    factoriser = factoriser or Factoriser()
-    n = H.shape[0]
     delta = max(delta, 1e-300)
-    while True:
-        try:
-            factor = factoriser(kind, H, A, delta)
-            break
-        except RuntimeError:
-            if delta > 1e-3:
-                raise
-            delta *= 1e3
+    factor, delta = _factor_regularised(saddle_upper(H, A, delta), H.shape[0], delta, factoriser, kind)
+    n = H.shape[0]
     if target is None or target >= delta:
         return lambda top, bottom: factor(np.concatenate([top, bottom]))[:n]
     exact = saddle_matrix(H, A, target).tocsr()
@@ -280,30 +294,94 @@ def factor_saddle(H, A, delta, target=None, factoriser=None, kind="saddle"):
     return solve
 
 
-def kkt_step(J, r, A, c, mu, delta, factoriser=None):
-    """The SQP step of min |r + J dx|^2 / 2 + mu |dx|^2 / 2 subject to A dx = -c.
+def _factor_regularised(upper, n, delta, factoriser, kind):
+    """``factoriser.factor`` of a :func:`saddle_upper` matrix, its ``-delta`` raised a thousandfold while singular.
 
-    Returns
-    -------
-    dx : (3n,) float
-    predicted : float
-        The model's change of the objective, ``g . dx + dx . J^T J dx / 2``.
-    correct : callable
-        ``correct(c_new)``: the step (3n,) of least ``dx . (J^T J + mu I) dx``
-        with ``A dx = -c_new``, from the same factorisation (a second-order
-        correction back onto the constraints).
+    Returns the full system's solve and the regularisation it was
+    factorised with.  ``upper``'s constraint diagonal is changed in place.
+    """
+    factoriser = factoriser or Factoriser()
+    diagonal = upper.indptr[n + 1 :] - 1  # the last entry of every constraint column
+    while True:
+        try:
+            return factoriser.factor(kind, upper), delta
+        except RuntimeError:
+            if delta > 1e-3:
+                raise
+            delta *= 1e3
+            upper.data[diagonal] = -delta
+
+
+class KKTSystem:
+    """The SQP systems at one iterate, min |r + J dx|^2 / 2 + mu |dx|^2 / 2 subject to A dx = -c, for any damping.
+
+    ``J^T J``, the gradient and the saddle matrix are assembled once; a
+    step with another damping ``mu`` (a rejected step retried) only
+    rewrites the diagonal of ``H = J^T J + mu I`` before it refactorises.
+
+    Parameters
+    ----------
+    J : (k, 3n) sparse matrix
+        Objective Jacobian.
+    r : (k,) float
+        Objective residuals.
+    A : (m, 3n) sparse matrix
+        Constraint Jacobian.
+    c : (m,) float
+        Constraint residuals.
+    delta : float
+        Regularisation of the saddle matrix's constraint block.
+    factoriser : Factoriser, optional
+        Keeps the symbolic analysis of the system from call to call.
+    """
+
+    def __init__(self, J, r, A, c, delta, factoriser=None):
+        self.J, self.A, self.c, self.delta = J, A, c, max(delta, 1e-300)
+        self.factoriser = factoriser or Factoriser()
+        self.gradient = J.T @ r
+        self._upper = None
+
+    def step(self, mu):
+        """The step at damping ``mu``.
+
+        Returns
+        -------
+        dx : (3n,) float
+        predicted : float
+            The model's change of the objective, ``g . dx + dx . J^T J dx / 2``.
+        correct : callable
+            ``correct(c_new)``: the step (3n,) of least ``dx . (J^T J + mu I) dx``
+            with ``A dx = -c_new``, from the same factorisation (a second-order
+            correction back onto the constraints).
+        """
+        n = self.J.shape[1]
+        if self._upper is None:
+            # H's pattern is that of J^T J's nonzeros and the diagonal, whatever mu > 0.
+            normal = (self.J.T @ self.J).tocsr()
+            self._upper = saddle_upper(normal + mu * sp.identity(n, format="csr"), self.A, self.delta)
+            self._diagonal = self._upper.indptr[1 : n + 1] - 1  # the last entry of every column of H
+            self._normal_diagonal = normal.diagonal()
+        else:
+            self._upper.data[self._diagonal] = self._normal_diagonal + mu
+            self._upper.data[self._upper.indptr[n + 1 :] - 1] = -self.delta
+        factor, _ = _factor_regularised(self._upper, n, self.delta, self.factoriser, "kkt")
+        zeros = np.zeros(n)
+
+        def solve(top, bottom):
+            return factor(np.concatenate([top, bottom]))[:n]
+
+        dx = solve(-self.gradient, -self.c)
+        Jdx = self.J @ dx
+        return dx, float(self.gradient @ dx + 0.5 * Jdx @ Jdx), lambda c_new: solve(zeros, -c_new)
+
+
+def kkt_step(J, r, A, c, mu, delta, factoriser=None):
+    """The SQP step of min |r + J dx|^2 / 2 + mu |dx|^2 / 2 subject to A dx = -c (:meth:`KKTSystem.step`).
 
     ``factoriser`` (:class:`Factoriser`, optional) keeps the symbolic
     analysis of the system from call to call.
     """
-    n = J.shape[1]
-    gradient = J.T @ r
-    H = J.T @ J + mu * sp.identity(n, format="csr")
-    solve = factor_saddle(H, A, delta, factoriser=factoriser, kind="kkt")
-    dx = solve(-gradient, -c)
-    Jdx = J @ dx
-    zeros = np.zeros(n)
-    return dx, float(gradient @ dx + 0.5 * Jdx @ Jdx), lambda c_new: solve(zeros, -c_new)
+    return KKTSystem(J, r, A, c, delta, factoriser).step(mu)
 
 
 def projection_step(A, c, damping, refine=False, factoriser=None):

@@ -16,7 +16,7 @@ from compas_curvefold.exact.constraints import Homotopy
 from compas_curvefold.exact.constraints import corner_sines
 from compas_curvefold.exact.linalg import _STABLE_DAMPING
 from compas_curvefold.exact.linalg import Factoriser
-from compas_curvefold.exact.linalg import kkt_step
+from compas_curvefold.exact.linalg import KKTSystem
 from compas_curvefold.exact.linalg import projection_step
 from compas_curvefold.mesh.topology import boundary_vertices
 from compas_curvefold.mesh.topology import crease_edges
@@ -253,10 +253,11 @@ def optimise(level, log, x, mu, patience, limit=None, skip_negligible=False):
     if skip_negligible and negligible(J, r, mu, s.objective_tol):
         return x, mu
     c, A = level.constraints(x)
+    system = KKTSystem(J, r, A, c, s.regularisation, level.factoriser)
     f = 0.5 * float(r @ r)
     rejected = 0
     for _ in range(int(s.max_iterations if limit is None else limit)):
-        dx, predicted, correct = kkt_step(J, r, A, c, mu, s.regularisation, level.factoriser)
+        dx, predicted, correct = system.step(mu)
         trial, residual = corrected(level, log, x + dx.reshape(-1, 3), correct, f)
         r_trial, J_trial = level.objective(trial) if residual <= s.optimise_tol else (None, None)
         f_trial = 0.5 * float(r_trial @ r_trial) if r_trial is not None else np.inf
@@ -273,6 +274,7 @@ def optimise(level, log, x, mu, patience, limit=None, skip_negligible=False):
         step = float(np.linalg.norm(dx.reshape(-1, 3), axis=1).max())
         x, r, J, f = trial, r_trial, J_trial, f_trial
         c, A = level.constraints(x)
+        system = KKTSystem(J, r, A, c, s.regularisation, level.factoriser)
         log.iterations += 1
         log.record(level, 1, x, c, f, step, mu)
         if decrease <= s.objective_tol or step <= s.step_tol:

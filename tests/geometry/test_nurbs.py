@@ -9,6 +9,7 @@ is the Euclidean point.
 import numpy as np
 import pytest
 import rhino3dm
+from hypothesis import example
 from hypothesis import given
 from hypothesis import settings
 from hypothesis import strategies as st
@@ -466,8 +467,13 @@ def curve_data(draw):
     return NurbsCurveData(degree, points, weights, knots)
 
 
+KINKED = NurbsCurveData(1, np.array([[0.0, 0, 0], [0, 0, 0], [0, 0, 1]]), np.ones(3), np.array([0.0, 0.5, 0.6]))
+"""A polyline whose tangent jumps at the knot 0.5, which ``linspace(0, 0.6, 25)`` passes through."""
+
+
 @settings(max_examples=40, deadline=None)
 @given(curve_data(), st.floats(0.1, 10.0), st.floats(-5.0, 5.0), st.floats(0.05, 20.0))
+@example(KINKED, 1.0, 1.0, 1.0)
 def test_affine_and_weight_scaling_invariance(data, knot_scale, knot_shift, weight_scale):
     curve = NurbsCurve(data)
     t = np.linspace(*curve.domain, 25)
@@ -482,10 +488,14 @@ def test_affine_and_weight_scaling_invariance(data, knot_scale, knot_shift, weig
         NurbsCurveData(data.degree, data.control_points, data.weights, data.knots * knot_scale + knot_shift)
     )
     np.testing.assert_allclose(reparam.points(t * knot_scale + knot_shift), points, atol=1e-9)
+    # Tangents only off the interior knots: where a C0 curve kinks, round-off of the shifted parameter picks a side.
+    knots = np.unique(data.knots)[1:-1]
+    smooth = t[np.abs(t[:, None] - knots[None, :]).min(axis=1, initial=np.inf) > 1e-9 * np.ptp(curve.domain)]
+    tangents = curve.derivatives(smooth, 1)[1]
     np.testing.assert_allclose(
-        reparam.derivatives(t * knot_scale + knot_shift, 1)[1] * knot_scale,
-        curve.derivatives(t, 1)[1],
-        atol=1e-7 * max(1.0, np.abs(curve.derivatives(t, 1)[1]).max()),
+        reparam.derivatives(smooth * knot_scale + knot_shift, 1)[1] * knot_scale,
+        tangents,
+        atol=1e-7 * max(1.0, np.abs(tangents).max()),
     )
 
 

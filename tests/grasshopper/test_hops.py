@@ -20,6 +20,7 @@ import urllib.request
 import numpy as np
 import pytest
 import rhino3dm
+import threadpoolctl
 from helpers.hops_requests import DIVISIONS
 from helpers.hops_requests import HOPS_DATA
 from helpers.hops_requests import ITERATIONS
@@ -29,9 +30,11 @@ from helpers.hops_requests import item
 from helpers.hops_requests import tree
 
 from compas_curvefold.errors import InputError
+from compas_curvefold.exact.linalg import one_blas_thread
 from compas_curvefold.geometry.curves import prepare_creases
 from compas_curvefold.grasshopper import exchange as cv
 from compas_curvefold.grasshopper.hops.server import make_server
+from compas_curvefold.grasshopper.hops.server import serve_until_stopped
 from compas_curvefold.kangaroo.develop import DevelopSettings
 from compas_curvefold.kangaroo.unfold import UnfoldSettings
 from compas_curvefold.metrics.measures import corner_angle_sums
@@ -365,6 +368,67 @@ def test_several_clients_at_once(server, develop_answer):
     assert all(outputs(answer)["Folded"][0].Encode() == expected for _, answer in answers)
 
 
+def blas_threads():
+    return max(pool["num_threads"] for pool in threadpoolctl.threadpool_info() if pool["user_api"] == "blas")
+
+
+def second_of_two_overlapping_solves():
+    """BLAS threads the second of two solves sees once the first, begun before it, has ended."""
+    first_in, second_in, first_out = threading.Event(), threading.Event(), threading.Event()
+    seen = []
+
+    @one_blas_thread
+    def first():
+        first_in.set()
+        second_in.wait(10)
+
+    @one_blas_thread
+    def second():
+        second_in.set()
+        first_out.wait(10)
+        seen.append(blas_threads())
+
+    def run_first():
+        first()
+        first_out.set()
+
+    def run_second():
+        first_in.wait(10)
+        second()
+
+    threads = [threading.Thread(target=run_first), threading.Thread(target=run_second)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(timeout=30)
+    return seen[0]
+
+
+def test_concurrent_solves_keep_blas_on_one_thread_while_the_server_serves():
+    """The server's loop, in the main thread as ``serve`` runs it, holds BLAS to one thread for every request."""
+    default = blas_threads()
+    if default > 1:  # without it, the second of two solves runs on every thread once the first has ended
+        assert second_of_two_overlapping_solves() == default
+    server = make_server("127.0.0.1", 0)
+    seen = []
+
+    def client():
+        try:
+            seen.append(call(f"http://127.0.0.1:{server.server_address[1]}/")[0])
+            seen.extend([blas_threads(), second_of_two_overlapping_solves()])
+        finally:
+            server.shutdown()
+
+    before = blas_threads()
+    checking = threading.Thread(target=client)
+    checking.start()
+    serve_until_stopped(server)
+    checking.join(timeout=30)
+    server.server_close()
+    assert seen == [200, 1, 1]
+    assert blas_threads() == before  # given back when the server stops
+
+
 def test_serving_prints_nothing(server, capfd):
     capfd.readouterr()
     assert solve(server, recorded("develop"))[0] == 200
@@ -380,7 +444,13 @@ def test_serve_says_where_it_listens_leaves_logging_alone_and_stops_on_interrupt
         "root = logging.getLogger()\n"
         "print(root.level, len(root.handlers), logging.getLogger('Hops').getEffectiveLevel())\n"
     )
-    process = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-c", code],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # a background job starts with it ignored
+    )
     try:
         line = process.stdout.readline()
         match = re.search(r"http://127\.0\.0\.1:(\d+)/", line)

@@ -48,6 +48,8 @@ from http.server import BaseHTTPRequestHandler
 from http.server import ThreadingHTTPServer
 from urllib.parse import urlsplit
 
+from threadpoolctl import threadpool_limits
+
 from compas_curvefold.errors import InputError
 from compas_curvefold.grasshopper.hops.endpoints import endpoints
 from compas_curvefold.grasshopper.hops.protocol import HopsError
@@ -413,8 +415,23 @@ def serve(host="127.0.0.1", port=5000):
     bound_host, bound_port = server.server_address[:2]
     print(f"curvefold Hops server listening on http://{bound_host}:{bound_port}/ (Ctrl+C stops it)", flush=True)
     try:
-        server.serve_forever()
+        serve_until_stopped(server)
     except KeyboardInterrupt:
         pass
     finally:
         server.server_close()
+
+
+def serve_until_stopped(server):
+    """``server.serve_forever()`` with the BLAS thread pools held to one thread until it returns; main thread.
+
+    Every solve holds BLAS to one thread
+    (:func:`~compas_curvefold.exact.linalg.one_blas_thread`), but in a
+    request's thread that limit does not hold: OpenBLAS keeps the main
+    thread's setting once the main thread has made one, and otherwise the
+    limit is the process's, so of two solves running at once the first to
+    end gives the second back every thread.  Held here, in the main thread,
+    around all requests, the limit holds for each of them.
+    """
+    with threadpool_limits(limits=1, user_api="blas"):
+        server.serve_forever()
