@@ -22,6 +22,14 @@ def _dot(a, b):
     return np.einsum("ij,ij->i", a, b)
 
 
+def _corner_frames(x, vertex, nxt, prv):
+    """Edge vectors ``a``, ``b`` (m, 3) of every corner, their cross product ``n``, its length and the angle (m,)."""
+    a, b = x[nxt] - x[vertex], x[prv] - x[vertex]
+    n = cross_rows(a, b)
+    sine = np.sqrt(_dot(n, n))
+    return a, b, n, sine, np.arctan2(sine, _dot(a, b))
+
+
 def corner_angles(x, vertex, nxt, prv):
     """Corner angles (m,) and their gradients with respect to the corner, next and previous vertex, (m, 3) each.
 
@@ -30,20 +38,22 @@ def corner_angles(x, vertex, nxt, prv):
     gradient is ``(a x n) / (|a|^2 |n|)`` in ``a`` and ``(n x b) / (|b|^2 |n|)``
     in ``b`` with ``n = a x b``.
     """
-    a, b = x[nxt] - x[vertex], x[prv] - x[vertex]
-    n = cross_rows(a, b)
-    sine = np.sqrt(_dot(n, n))
-    angle = np.arctan2(sine, _dot(a, b))
+    a, b, n, sine, angle = _corner_frames(x, vertex, nxt, prv)
     safe = np.maximum(sine, _TINY)
     grad_a = cross_rows(a, n) / np.maximum(_dot(a, a) * safe, _TINY)[:, None]
     grad_b = cross_rows(n, b) / np.maximum(_dot(b, b) * safe, _TINY)[:, None]
     return angle, -(grad_a + grad_b), grad_a, grad_b
 
 
+def _quad_edges(x, faces):
+    """The edges (f, 3) from every quad's first corner to the other three."""
+    p = x[faces]
+    return p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
+
+
 def quad_volumes(x, faces):
     """Tetrahedron volumes (x6) of the quads' corners (f,) and their gradients (f, 4, 3)."""
-    p = x[faces]
-    e1, e2, e3 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
+    e1, e2, e3 = _quad_edges(x, faces)
     g1, g2, g3 = cross_rows(e2, e3), cross_rows(e3, e1), cross_rows(e1, e2)
     volume = _dot(e1, g1)
     return volume, np.stack([-(g1 + g2 + g3), g1, g2, g3], axis=1)
@@ -114,8 +124,13 @@ class Constraints:
 
     def __call__(self, x, jacobian=True):
         """Scaled residuals (m,) and, when asked, their Jacobian (m, 3n) csr."""
-        volume, grad_volume = quad_volumes(x, self.faces)
-        angle, *grads = corner_angles(x, self.vertex, self.nxt, self.prv)
+        if jacobian:
+            volume, grad_volume = quad_volumes(x, self.faces)
+            angle, *grads = corner_angles(x, self.vertex, self.nxt, self.prv)
+        else:  # the same values, without the gradients
+            e1, e2, e3 = _quad_edges(x, self.faces)
+            volume = _dot(e1, cross_rows(e2, e3))
+            angle = _corner_frames(x, self.vertex, self.nxt, self.prv)[-1]
         sums = np.bincount(self.vertex, weights=angle, minlength=self.n)
         parts = [volume / self.face_scale, sums[self.interior] - 2.0 * np.pi]
         if self.ring is not None:

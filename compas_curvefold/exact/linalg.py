@@ -317,7 +317,9 @@ class KKTSystem:
 
     ``J^T J``, the gradient and the saddle matrix are assembled once; a
     step with another damping ``mu`` (a rejected step retried) only
-    rewrites the diagonal of ``H = J^T J + mu I`` before it refactorises.
+    rewrites the diagonal of ``H = J^T J + mu I`` before it refactorises,
+    with the regularisation the iterate's last factorisation needed (qdldl
+    reports a zero pivot only where it analyses a pattern afresh).
 
     Parameters
     ----------
@@ -330,7 +332,8 @@ class KKTSystem:
     c : (m,) float
         Constraint residuals.
     delta : float
-        Regularisation of the saddle matrix's constraint block.
+        Regularisation of the saddle matrix's constraint block; raised a
+        thousandfold while the matrix is singular, and kept raised.
     factoriser : Factoriser, optional
         Keeps the symbolic analysis of the system from call to call.
     """
@@ -363,8 +366,7 @@ class KKTSystem:
             self._normal_diagonal = normal.diagonal()
         else:
             self._upper.data[self._diagonal] = self._normal_diagonal + mu
-            self._upper.data[self._upper.indptr[n + 1 :] - 1] = -self.delta
-        factor, _ = _factor_regularised(self._upper, n, self.delta, self.factoriser, "kkt")
+        factor, self.delta = _factor_regularised(self._upper, n, self.delta, self.factoriser, "kkt")
         zeros = np.zeros(n)
 
         def solve(top, bottom):

@@ -331,7 +331,7 @@ def polish(level, log, x, objective=None):
             break  # the test below would stop here too, after a step it would throw away
         dx = projection_step(A, c, damping, refine, level.factoriser).reshape(-1, 3)
         trial = x + dx
-        c_trial, A_trial = level.constraints(trial)
+        c_trial = level.constraints(trial, jacobian=False)
         falling = bool(np.linalg.norm(c_trial) < np.linalg.norm(c))
         slow = slow + 1 if np.linalg.norm(c_trial) > 0.5 * np.linalg.norm(c) else 0
         if feasible(level, measured) and (np.abs(c).max() <= _ROUND_OFF or not falling or slow > _STALL):
@@ -345,7 +345,7 @@ def polish(level, log, x, objective=None):
                 break
             continue
         damping = max(damping / 100.0, _POLISH_DAMPING)
-        x, c, A = trial, c_trial, A_trial
+        x, (c, A) = trial, level.constraints(trial)
         log.iterations += 1
         step = float(np.linalg.norm(dx, axis=1).max())
         measured = log.record(level, 2, x, c, np.nan, step, damping)

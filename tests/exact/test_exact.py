@@ -85,6 +85,7 @@ def test_constraint_jacobian_is_the_derivative_of_the_constraints(closed):
     constraints = Constraints(mesh, x)
     c, A = constraints(x)
     assert A.shape == (len(c), x.size) and len(c) == constraints.m
+    assert np.array_equal(constraints(x, jacobian=False), c)  # the values alone are the same bits
     expected = finite_difference_jacobian(lambda y: constraints(y, jacobian=False), x)
     assert np.allclose(A.toarray(), expected, atol=1e-6 * np.abs(expected).max())
 

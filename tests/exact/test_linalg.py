@@ -13,6 +13,7 @@ import scipy.sparse as sp
 from compas_curvefold import pipeline
 from compas_curvefold.exact.constraints import Constraints
 from compas_curvefold.exact.linalg import Factoriser
+from compas_curvefold.exact.linalg import KKTSystem
 from compas_curvefold.exact.linalg import factor_saddle
 from compas_curvefold.exact.linalg import kkt_step
 from compas_curvefold.exact.linalg import projection_step
@@ -145,6 +146,42 @@ def test_one_symbolic_analysis_serves_every_matrix_of_the_pattern(problem):
     reference, _, _ = kkt_step(sparser, r, A, c, 1e-2, 1e-8, Factoriser("superlu"))
     assert factoriser.analyses == 1 and factoriser.factorisations == 4
     assert relative(dx, reference) <= 1e-5
+
+
+@pytest.mark.parametrize("method", ["qdldl", "superlu"])
+@pytest.mark.parametrize("positions", ["folded", "flat"])
+def test_the_steps_of_one_iterate_at_any_damping_are_those_assembled_afresh(problem, positions, method):
+    """A rejected step retried with another damping rewrites H's diagonal only, and gets the same step to the bit."""
+    c, A, r, J = systems(problem, positions)
+    system = KKTSystem(J, r, A, c, 1e-8, Factoriser(method))
+    c_new = 1e-3 * np.sin(np.arange(len(c)))
+    for mu in (1e-2, 4e-2, 1.6e-1, 1e-4):
+        dx, predicted, correct = system.step(mu)
+        fresh, fresh_predicted, fresh_correct = kkt_step(J, r, A, c, mu, 1e-8, Factoriser(method))
+        assert np.linalg.norm(dx) > 1e-4  # a real step
+        assert np.array_equal(dx, fresh) and predicted == fresh_predicted
+        assert np.array_equal(correct(c_new), fresh_correct(c_new))
+    assert system.factoriser.analyses == (1 if method == "qdldl" else 0)
+
+
+def test_a_singular_regularisation_is_raised_and_kept_for_the_iterate():
+    """Two equal constraint rows and delta = 1e-20: the first factorisation meets an exact zero pivot.
+
+    The step is solved at the raised regularisation, and the iterate's next
+    damping starts from it: a refactorisation on the kept analysis would not
+    report the zero pivot, and would solve wrongly.
+    """
+    J, r = sp.identity(2, format="csr"), np.array([0.3, -0.2])
+    A, c = sp.csr_matrix(np.array([[0.1, 0.2], [0.1, 0.2]])), np.array([1.0, 1.0])
+    with pytest.raises(RuntimeError, match="quasi-definite"):
+        Factoriser("qdldl")("kkt", J.T @ J + sp.identity(2), A, 1e-20)
+    system = KKTSystem(J, r, A, c, 1e-20, Factoriser("qdldl"))
+    for mu in (1.0, 4.0):
+        dx, _, _ = system.step(mu)
+        assert np.allclose(A @ dx, -c, rtol=0, atol=1e-12)
+        assert np.array_equal(dx, kkt_step(J, r, A, c, mu, 1e-20, Factoriser("qdldl"))[0])
+    assert system.delta == pytest.approx(1e-17)
+    assert system.factoriser.factorisations == 3  # the failure at 1e-20, then one at 1e-17 per step
 
 
 def test_an_unknown_factorisation_is_refused():
