@@ -221,6 +221,11 @@ def prolong(x, coarse, fine):
     return ((1.0 - weight) * rows[:, left % coarse.n_per_curve] + weight * rows[:, right]).reshape(-1, 3)
 
 
+def _nested(coarse, fine):
+    """Every quad of the fine level lies in a quad of the coarse one (its divisions a multiple of the coarse's)."""
+    return fine.divisions % coarse.divisions == 0
+
+
 def _level(mesh, curves, scale, x, settings, surface, signs_from):
     """The :class:`Level` of ``mesh`` (untouched, model units): quad scales fixed at x, fold senses at signs_from."""
     rest = scale(mesh.vertices, inverse=True)
@@ -237,7 +242,11 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
     same curves (:func:`division_levels` down to ``settings.coarsest``): the
     coarsest level is solved from the untouched mesh and its pleated copy,
     every finer level starts from the level below (:func:`prolong`) and
-    goes on from there, and the final projection runs on the finest.
+    goes on from there, and the final projection runs on the finest.  A
+    level whose quads do not nest in the level below's (an odd number of
+    divisions halved) ends at the SQP's tolerance; where the next level's do
+    nest in its own, it is projected to round-off first, so that the
+    nesting hands the finer level a developable start.
 
     Parameters
     ----------
@@ -288,6 +297,8 @@ def develop_exact(mesh, curves, surface=None, settings=None, start=None, progres
         x = prolong(x, coarse, fine)
         fine_level = _level(fine, scaled_curves, scale, x, level.settings, surface, x)
         x, mu, level = best_of([(x, fine_level)], log, mu, _PATIENCE)
+        if not _nested(coarse, fine) and index + 2 < len(levels) and _nested(fine, levels[index + 2]):
+            x, _ = polish(level, log, x)
         progress(index + 2, len(levels))
     x, converged = polish(level, log, x)
     shape = scale(x)

@@ -420,6 +420,25 @@ def test_the_solve_refines_level_by_level_and_records_them():
     assert result.converged and result.mesh.vertices.shape == mesh.vertices.shape
 
 
+@pytest.mark.parametrize("name", ["hypar-arcs", "hypar-strong-arcs"])
+def test_a_level_reached_by_an_inexact_halving_is_projected_to_round_off_before_a_nested_one(name):
+    """42 divisions from 10: 11 -> 21 does not nest (a fine quad straddles a coarse ruling), 21 -> 42 does.
+
+    The 21-division level ends at the SQP's tolerance (1e-6) unless it is
+    projected on: the 42-division level then starts at round-off.
+    """
+    model = cases.case_model(name)
+    curves = prepare_creases(model.curves)
+    result = develop_exact(strip_mesh(curves, 42), curves, model.surface, ExactSettings(coarsest=10))
+    divisions, phase = np.asarray(result.history["divisions"]), np.asarray(result.history["phase"])
+    constraint = np.asarray(result.history["constraint_max"])
+    assert sorted(set(divisions)) == [11.0, 21.0, 42.0]
+    assert np.any((divisions == 21) & (phase == 2))  # the projection ran on the level that did not nest
+    assert not np.any((divisions == 11) & (phase == 2))
+    assert constraint[np.flatnonzero(divisions == 42)[0]] <= 1e-13
+    assert result.converged
+
+
 def test_negligible_bounds_the_model_decrease_of_every_damped_sqp_step(solved):
     from compas_curvefold.exact.levels import _level
     from compas_curvefold.exact.levels import _Scale
