@@ -277,9 +277,8 @@ def factor_saddle(H, A, delta, target=None, factoriser=None, kind="saddle"):
         ``solve(top, bottom)``: the (n,) upper part of the solution for the
         right-hand side ``[top, bottom]``.
     """
-    delta = max(delta, 1e-300)
-    factor, delta = _factor_regularised(saddle_upper(H, A, delta), H.shape[0], delta, factoriser, kind)
-    n = H.shape[0]
+    n, delta = H.shape[0], max(delta, 1e-300)
+    factor, delta = _factor_regularised(saddle_upper(H, A, delta), n, delta, factoriser, kind)
     if target is None or target >= delta:
         return lambda top, bottom: factor(np.concatenate([top, bottom]))[:n]
     exact = saddle_matrix(H, A, target).tocsr()
